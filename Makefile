@@ -1,0 +1,51 @@
+# garmentgen — convenience targets around CMake. `make demo` and `make test` are the two set-up
+# commands on a fresh Debian 12 machine.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+GG_WERROR ?= OFF
+CMAKE_FLAGS ?=
+DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
+  libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
+  libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev nodejs npm \
+  clang libclang-rt-14-dev
+
+.PHONY: all deps build test demo bench fuzz format clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing: $$missing"; \
+	  SUDO=$$( [ "$$(id -u)" -eq 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
+	fi
+	@if [ ! -x tools/node_modules/.bin/gltf-validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then \
+	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install of gltf-validator failed; GLB validation tests will be skipped"; \
+	fi
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DGG_WERROR=$(GG_WERROR) $(CMAKE_FLAGS)
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	bash tools/demo.sh $(BUILD_DIR)/bin/garmentgen demo-out
+
+bench: build
+	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done
+
+fuzz:
+	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DGG_BUILD_FUZZ=ON -DGG_BUILD_TESTS=OFF -DGG_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_obj fuzz_ply
+	bash fuzz/run.sh build-fuzz/bin 60
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	rm -rf $(BUILD_DIR) build-fuzz demo-out

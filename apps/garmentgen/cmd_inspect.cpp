@@ -1,0 +1,18 @@
+#include <string>
+
+#include "commands.h"
+
+namespace gg::cli {
+
+void register_inspect(CLI::App& app) {
+  auto* cmd = app.add_subcommand("inspect", "Summarise a mesh: topology, openings, quality");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("mesh", *path, "Mesh file (.obj, .ply, .gltf, .glb)")->required();
+  cmd->add_flag("--json", *json, "Print one JSON object instead of text");
+  cmd->callback([path, json] {
+    // Filled in once the topology module lands.
+  });
+}
+
+}  // namespace gg::cli

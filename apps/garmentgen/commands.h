@@ -1,0 +1,11 @@
+// Subcommand registration: each apps/garmentgen/cmd_<name>.cpp adds one subcommand to the CLI and
+// sets its callback. Parsing only; the work lives in the library.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gg::cli {
+
+void register_inspect(CLI::App& app);
+
+}  // namespace gg::cli

@@ -1,0 +1,47 @@
+// garmentgen: template mesh + one image -> simulation-ready textured 3D garment.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+#include "gg/core/errors.h"
+#include "gg/core/log.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "garmentgen: turn a garment template mesh and one image into a simulation-ready, textured 3D "
+      "garment.\nExit codes: 0 ok, 2 usage error, 3 bad input, 4 internal error."};
+  app.set_version_flag("--version", std::string("garmentgen ") + GG_VERSION);
+  app.require_subcommand(1);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "Print nothing but errors")->configurable(false);
+  app.parse_complete_callback([&] {
+    if (quiet) gg::set_verbosity(gg::Verbosity::kQuiet);
+  });
+
+  gg::cli::register_inspect(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return gg::kExitUsage;
+  } catch (const gg::InvalidInputError& e) {
+    std::fprintf(stderr, "garmentgen: error: %s\n", e.what());
+    return gg::kExitBadInput;
+  } catch (const gg::IoError& e) {
+    std::fprintf(stderr, "garmentgen: error: %s\n", e.what());
+    return gg::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "garmentgen: internal error: %s\n", e.what());
+    return gg::kExitInternal;
+  }
+  return gg::kExitOk;
+}

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+# Every bench/*.cpp becomes build/bin/bench_<name>.
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(bench_${stem} ${src})
+  target_include_directories(bench_${stem} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_${stem} PRIVATE gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core benchmark::benchmark)
+endforeach()

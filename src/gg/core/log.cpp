@@ -1,0 +1,63 @@
+#include "gg/core/log.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+
+namespace gg {
+namespace {
+std::atomic<Verbosity> g_verbosity{Verbosity::kNormal};
+}
+
+void set_verbosity(Verbosity v) { g_verbosity = v; }
+Verbosity verbosity() { return g_verbosity; }
+
+void log_info(std::string_view msg) {
+  if (g_verbosity == Verbosity::kQuiet) return;
+  std::fprintf(stderr, "%.*s\n", static_cast<int>(msg.size()), msg.data());
+}
+
+void log_warn(std::string_view msg) {
+  if (g_verbosity == Verbosity::kQuiet) return;
+  std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(msg.size()), msg.data());
+}
+
+Progress::Progress(std::string label, int total)
+    : label_(std::move(label)),
+      total_(total),
+      tty_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {}
+
+void Progress::update(int done, std::string_view status) {
+  if (g_verbosity == Verbosity::kQuiet) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since_last = std::chrono::duration<double>(now - last_print_).count();
+  // On a terminal redraw at ~10 Hz; in a log file print a line every ~2 s.
+  const double interval = tty_ ? 0.1 : 2.0;
+  if (printed_ && since_last < interval && done < total_) return;
+  last_print_ = now;
+  printed_ = true;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double left = done > 0 ? elapsed / done * (total_ - done) : 0.0;
+  const std::string line = fmt::format("{} {:>5}/{} | {} | {:.1f}s elapsed, {:.1f}s left", label_,
+                                       done, total_, status, elapsed, left);
+  if (tty_) {
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::fflush(stderr);
+}
+
+void Progress::finish(std::string_view status) {
+  if (g_verbosity == Verbosity::kQuiet) return;
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (tty_ && printed_) std::fprintf(stderr, "\r\033[K");
+  std::fprintf(stderr, "%s done in %.1fs | %.*s\n", label_.c_str(), elapsed,
+               static_cast<int>(status.size()), status.data());
+}
+
+}  // namespace gg

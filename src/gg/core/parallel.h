@@ -1,0 +1,26 @@
+// The one wrapper through which garmentgen uses threads (oneTBB underneath). Reductions are made
+// deterministic by splitting work into fixed chunks and merging their results in chunk order.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace gg {
+
+// Sets the number of worker threads for subsequent parallel calls (0 = hardware default).
+void set_num_threads(int n);
+int num_threads();
+
+// Calls body(begin, end) on disjoint sub-ranges of [0, n) in parallel.
+void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
+                  std::size_t grain = 1024);
+
+// Deterministic chunked map-reduce: the range [0, n) is cut into fixed chunks of `chunk` items
+// (independent of the thread count); body(chunk_index, begin, end) runs in parallel; the caller
+// merges the per-chunk results in index order afterwards.
+std::size_t num_chunks(std::size_t n, std::size_t chunk);
+void parallel_chunks(std::size_t n, std::size_t chunk,
+                     const std::function<void(std::size_t, std::size_t, std::size_t)>& body);
+
+}  // namespace gg

@@ -1,0 +1,28 @@
+// Procedural meshes with known topology and geometry, used by tests, benchmarks and the demo.
+// All are counter-clockwise seen from outside / from +Z, and carry UVs.
+#pragma once
+
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg {
+
+// A w by h rectangle in the XY plane centred at the origin, nx by ny quads each split in two.
+// Euler characteristic 1, one boundary loop of perimeter 2(w+h).
+TriMesh make_grid(double w, double h, int nx, int ny);
+
+// A square of side `size` with a square hole of side `hole` in the middle (both centred at the
+// origin, in the XY plane); n cells along each side. Two boundary loops (perimeters 4*size and
+// 4*hole), Euler characteristic 0. Requires hole/size to be a multiple of 1/n with matching parity.
+TriMesh make_plane_with_hole(double size, double hole, int n);
+
+// An open cylinder of radius r around the Y axis, from y=-h/2 to y=h/2, `segments` around and
+// `rings` along. Two boundary loops, Euler characteristic 0.
+TriMesh make_tube(double r, double h, int segments, int rings);
+
+// A UV sphere of radius r (watertight, Euler characteristic 2; UVs with a seam).
+TriMesh make_sphere(double r, int segments, int rings);
+
+// An icosphere of radius r subdivided `levels` times (watertight, well-shaped triangles).
+TriMesh make_icosphere(double r, int levels);
+
+}  // namespace gg

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module folder: tests/<module>/*.cpp -> gg_test_<module>.
+function(gg_test_module name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(gg_test_${name} ${srcs})
+  target_include_directories(gg_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(gg_test_${name} PRIVATE gg_${name} ${ARGN} GTest::gtest_main gg_warnings)
+  target_compile_definitions(gg_test_${name} PRIVATE
+    GG_CLI_PATH="$<TARGET_FILE:garmentgen>"
+    GG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(gg_test_${name} garmentgen)
+  gtest_discover_tests(gg_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+gg_test_module(core)
+gg_test_module(mesh)
+gg_test_module(io)
+gg_test_module(geometry)
+gg_test_module(render)
+gg_test_module(deform)
+gg_test_module(eval)
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(cli_srcs)
+  add_executable(gg_test_cli ${cli_srcs})
+  target_include_directories(gg_test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(gg_test_cli PRIVATE gg_io gg_mesh GTest::gtest_main gg_warnings)
+  target_compile_definitions(gg_test_cli PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>"
+    GG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GG_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+  add_dependencies(gg_test_cli garmentgen)
+  gtest_discover_tests(gg_test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+endif()
