@@ -1,0 +1,62 @@
+// Everything that controls a deformation run, with the defaults measured in docs/DEFORM.md. A
+// config can be read from and written to JSON (`--config FILE`; the report holds the full config
+// that was used), and single weights can be overridden (`--weight NAME=VALUE`).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace gg {
+
+struct DeformConfig {
+  int iterations = 1000;
+  double learning_rate = 2e-3;  // Adam step on the Jacobians and the translation
+  int mesh_samples = 8000;      // surface samples on the deformed mesh, resampled every iteration
+  int guide_samples = 8000;     // surface samples on the guide, resampled every iteration
+  std::uint64_t seed = 1;
+
+  // Loss weights by name: cd (mesh -> guide Chamfer), cdrev (guide -> mesh Chamfer), lap
+  // (Laplacian of the displacement), triag (edge lengths + small triangles), jac (||J - I||^2),
+  // open (opening shape), 2d (multi-view render L1), sil (image silhouette), embed (image embedding).
+  std::map<std::string, double> weights = {
+      {"cd", 20.0}, {"cdrev", 20.0}, {"lap", 1.0},  {"triag", 1.0}, {"jac", 0.0},
+      {"open", 1.0}, {"2d", 2.0},    {"sil", 0.0},  {"embed", 0.0}};
+
+  // Schedule: the Chamfer weights stay constant until `cd_decay_start`, then decay linearly to
+  // `cd_decay_final` times their value at the last iteration (the paper decays w_CD after 500).
+  int cd_decay_start = 500;
+  double cd_decay_final = 0.25;
+
+  // Skip guide samples whose nearest mesh point lies on a face touching an opening's rim (they
+  // belong to the guide's caps over neck, sleeves and hem).
+  bool protect_openings = true;
+
+  // 2D supervision: views per iteration and their resolution.
+  int views = 4;
+  int view_size = 256;
+
+  // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by
+  // `rollback_lr_factor`, at most `max_rollbacks` times.
+  double rollback_lr_factor = 0.5;
+  int max_rollbacks = 8;
+
+  double weight(const std::string& name) const;
+};
+
+// Names accepted by --weight and the "weights" object of a config file.
+const std::vector<std::string>& deform_weight_names();
+
+// JSON <-> config. Unknown keys or weight names throw InvalidInputError naming `source`.
+DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string& source,
+                                     DeformConfig base = {});
+nlohmann::json to_json(const DeformConfig& c);
+DeformConfig load_deform_config(const std::filesystem::path& path);
+
+// Parses "name=value" and sets the weight; throws InvalidInputError on a bad name or value.
+void set_weight(DeformConfig& c, const std::string& assignment);
+
+}  // namespace gg

@@ -1,0 +1,26 @@
+// Front-view silhouettes for evaluation: orthographic projection along -Z (the front faces +Z)
+// into a square window of the XY plane, filled triangle by triangle, and the IoU of two masks.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg {
+
+// A square window [x0, x0 + side] × [y0, y0 + side] of the XY plane mapped to size×size pixels.
+struct SilhouetteWindow {
+  double x0 = -1.1, y0 = -1.1, side = 2.2;
+  int size = 512;
+};
+
+// A window that contains the XY bounding boxes of both vertex sets with a 5% margin.
+SilhouetteWindow window_around(const MatX3d& A, const MatX3d& B, int size);
+
+// 8-bit mask (255 inside) of the mesh's front orthographic silhouette.
+cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindow& w);
+
+// Intersection over union of two same-sized masks (non-zero = inside); 1 when both are empty.
+double mask_iou(const cv::Mat& a, const cv::Mat& b);
+
+}  // namespace gg
