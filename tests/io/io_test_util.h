@@ -1,0 +1,55 @@
+// Helpers shared by the mesh I/O tests: a private temporary folder per test and a check that a
+// call throws a given exception type whose message contains given text.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace gg::test {
+
+// A fresh folder unique to the running test (and process), removed when the object dies.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            (std::string("gg_io_") + info->test_suite_name() + "_" + info->name() + "_" +
+             std::to_string(getpid()));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+}  // namespace gg::test
+
+// Expects `stmt` to throw exactly type E (or a subclass) with a message containing `text`.
+#define GG_EXPECT_THROW_MSG(stmt, E, text)                                          \
+  do {                                                                              \
+    try {                                                                           \
+      stmt;                                                                         \
+      ADD_FAILURE() << "expected " #E " from " #stmt;                               \
+    } catch (const E& e_) {                                                         \
+      EXPECT_NE(std::string(e_.what()).find(text), std::string::npos)               \
+          << "message: " << e_.what() << "\nexpected to contain: " << (text);       \
+    } catch (const std::exception& e_) {                                            \
+      ADD_FAILURE() << "wrong exception type from " #stmt ": " << e_.what();        \
+    }                                                                               \
+  } while (0)
