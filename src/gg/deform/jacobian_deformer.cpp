@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "gg/core/errors.h"
+#include "gg/core/log.h"
 #include "gg/geometry/face_areas.h"
 #include "gg/geometry/grad.h"
 
@@ -35,6 +36,31 @@ void validate_template(const MatX3d& V0, const MatX3i& F) {
                             std::to_string(nv) + " vertices)");
 }
 
+// out = A X for a row-major sparse A and a dense n by 3 X: a plain gather per output row, about
+// 2.5 times faster than Eigen's generic sparse-dense product for three columns (bench/poisson.cpp).
+void multiply_3(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
+                const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& out) {
+  out.resize(A.rows(), 3);
+  const double* x0 = X.col(0).data();
+  const double* x1 = X.col(1).data();
+  const double* x2 = X.col(2).data();
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (int k = outer[r]; k < outer[r + 1]; ++k) {
+      const int c = inner[k];
+      s0 += val[k] * x0[c];
+      s1 += val[k] * x1[c];
+      s2 += val[k] * x2[c];
+    }
+    out(r, 0) = s0;
+    out(r, 1) = s1;
+    out(r, 2) = s2;
+  }
+}
+
 int find_root(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -54,6 +80,12 @@ struct JacobianDeformer::Factor {
     auto solver = std::make_unique<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>>();
     solver->cholmod().print = 0;  // failures are reported by us, not printed by CHOLMOD
     solver->setMode(mode);
+    // Nested dissection (METIS) gives ~20% less fill than AMD on surface meshes, hence faster
+    // back-substitutions; CHOLMOD keeps whichever of the two orderings fills less.
+    solver->cholmod().nmethods = 2;
+    solver->cholmod().method[0].ordering = CHOLMOD_METIS;
+    solver->cholmod().method[1].ordering = CHOLMOD_AMD;
+    solver->cholmod().postorder = 1;
     solver->compute(A);
     if (solver->info() != Eigen::Success) return false;
     cholmod = std::move(solver);
@@ -165,6 +197,10 @@ JacobianDeformer::JacobianDeformer(const MatX3d& V0, const MatX3i& F,
     ok = factor_->try_cholmod(L_free, Eigen::CholmodSupernodalLLt);
     backend_ = PoissonBackend::kCholmodSupernodal;
   }
+  if (!ok && want != PoissonBackend::kSimplicialLDLT)
+    warn("JacobianDeformer: CHOLMOD could not factor the template's Laplacian ({} unknowns); "
+         "falling back to Eigen's SimplicialLDLT",
+         nfree);
   if (!ok) {
     ok = factor_->try_ldlt(L_free);
     backend_ = PoissonBackend::kSimplicialLDLT;
@@ -193,7 +229,9 @@ MatX3d JacobianDeformer::solve(const Eigen::Ref<const Eigen::MatrixXd>& J,
                             std::to_string(J.cols()));
   MatX3d V = V0_;
   if (!free_vertices_.empty()) {
-    const Eigen::MatrixXd rhs = B_free_ * J - pinned_rhs_;
+    Eigen::MatrixXd rhs;
+    multiply_3(B_free_, J, rhs);
+    rhs -= pinned_rhs_;
     const Eigen::MatrixXd X = factor_->solve(rhs);
     for (std::size_t k = 0; k < free_vertices_.size(); ++k) V.row(free_vertices_[k]) = X.row(k);
   }
@@ -212,7 +250,9 @@ Eigen::MatrixXd JacobianDeformer::backward(const Eigen::Ref<const MatX3d>& dE_dV
   Eigen::MatrixXd g(free_vertices_.size(), 3);
   for (std::size_t k = 0; k < free_vertices_.size(); ++k) g.row(k) = dE_dV.row(free_vertices_[k]);
   const Eigen::MatrixXd y = factor_->solve(g);
-  return Bt_free_ * y;
+  Eigen::MatrixXd dE_dJ;
+  multiply_3(Bt_free_, y, dE_dJ);
+  return dE_dJ;
 }
 
 std::string JacobianDeformer::solver_name() const {

@@ -17,9 +17,10 @@ namespace gg {
 
 // Which sparse Cholesky factors the reduced Laplacian.
 enum class PoissonBackend {
-  kAuto,               // CHOLMOD simplicial LLᵀ (measured fastest for one 3-column solve, see
-                       // bench/poisson.cpp), falling back to Eigen's SimplicialLDLT on failure
-  kCholmodSupernodal,  // CHOLMOD supernodal LLᵀ (BLAS-3 blocks; fast factorisation on big meshes)
+  kAuto,               // CHOLMOD simplicial LLᵀ, the fastest for one 3-column back-substitution
+                       // with the reference BLAS (bench/poisson.cpp), falling back to Eigen's
+                       // SimplicialLDLT (with a warning) if CHOLMOD fails
+  kCholmodSupernodal,  // CHOLMOD supernodal LLᵀ (dense BLAS blocks: pays off with a tuned BLAS)
   kCholmodSimplicial,  // CHOLMOD simplicial LLᵀ
   kSimplicialLDLT,     // Eigen::SimplicialLDLT (no CHOLMOD)
 };
