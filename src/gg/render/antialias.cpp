@@ -1,0 +1,290 @@
+#include "gg/render/antialias.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+
+#include "gg/core/errors.h"
+#include "gg/core/parallel.h"
+#include "gg/render/gradient_scatter.h"
+
+namespace gg {
+namespace {
+
+constexpr int kRowsPerChunk = 8;
+
+// One examined pixel pair whose silhouette edge crosses between the centres.
+struct Crossing {
+  std::size_t a_pix = 0, b_pix = 0;  // front pixel A, other pixel B
+  double t = 0.0;                    // crossing parameter, 0 at A's centre, 1 at B's
+  double dt = 1.0;                   // 0 where t was clamped into [0, 1]
+  int va = -1, vb = -1;              // edge vertices
+  double r = 0.0;                    // crossing point = (1 - r) va + r vb
+  double k = 0.0;                    // d(along) / d(across) of the edge
+  double sgn = 1.0;                  // +1 when B lies in the + direction from A
+  int axis = 0;                      // 0: horizontal pair, 1: vertical pair
+};
+
+struct Context {
+  const RasterOutput& rast;
+  const Eigen::Ref<const MatX3i>& F;
+  const RasterTopology& topo;
+  const std::vector<Eigen::Vector2d>& screen;
+};
+
+double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// Best silhouette edge found so far for one pair.
+struct Best {
+  int face = -1, edge = -1;
+  double t = 0.0, r = 0.0, k = 0.0;
+  double out = 0.0;  // how far the crossing lies outside the segment
+};
+
+// Each edge is handled by the pairs across its major direction only (more vertical edges by
+// horizontal pairs and vice versa), so a pixel never counts one edge twice and the crossing is
+// well conditioned. The crossing may lie up to kSnapSlack outside the segment: coverage comes
+// from snapped coordinates, the crossing from exact ones.
+constexpr double kSnapSlack = 0.02;
+
+// only_edge >= 0: consider that edge alone and accept it without the silhouette test.
+void search_face(const Context& ctx, int T, int axis, double along_a, double across, double sgn,
+                 Best* best, int only_edge = -1) {
+  for (int e = 0; e < 3; ++e) {
+    if (only_edge >= 0 && e != only_edge) continue;
+    const int ia = ctx.F(T, e), ib = ctx.F(T, (e + 1) % 3), ic = ctx.F(T, (e + 2) % 3);
+    const Eigen::Vector2d& sa = ctx.screen[ia];
+    const Eigen::Vector2d& sb = ctx.screen[ib];
+    const double ua = axis == 0 ? sa.x() : sa.y(), ub = axis == 0 ? sb.x() : sb.y();
+    const double wa = (axis == 0 ? sa.y() : sa.x()) - across;
+    const double wb = (axis == 0 ? sb.y() : sb.x()) - across;
+    const double d_across = std::abs(wb - wa), d_along = std::abs(ub - ua);
+    if (axis == 0 ? d_across < d_along : d_across <= d_along) continue;
+    if (d_across == 0.0) continue;
+    if (wa * wb > 0.0) continue;
+    const double r = wa / (wa - wb);
+    const double x = ua + r * (ub - ua);
+    const double t = sgn * (x - along_a);
+    const double outside = t < 0.0 ? -t : (t > 1.0 ? t - 1.0 : 0.0);
+    const double limit = best->face < 0 ? kSnapSlack : best->out;
+    if (outside > limit || (best->face >= 0 && outside == best->out)) continue;
+    const int io = ctx.topo.opposite(T, e);
+    if (only_edge < 0 && io >= 0 && orient(sa, sb, ctx.screen[ic]) * orient(sa, sb, ctx.screen[io]) < 0.0)
+      continue;  // the neighbour continues the surface: not a silhouette
+    best->face = T;
+    best->edge = e;
+    best->out = outside;
+    best->t = std::clamp(t, 0.0, 1.0);
+    best->r = r;
+    best->k = (ub - ua) / (wb - wa);
+  }
+}
+
+// p is the left/upper pixel, q its right/lower neighbour along `axis`.
+bool analyse_pair(const Context& ctx, int width, std::size_t p, std::size_t q, int axis,
+                  Crossing* out) {
+  const int tp = ctx.rast.tri[p], tq = ctx.rast.tri[q];
+  if (tp == tq) return false;
+  bool p_front;
+  if (tq < 0) {
+    p_front = true;
+  } else if (tp < 0) {
+    p_front = false;
+  } else {
+    const double dp = ctx.rast.depth[p], dq = ctx.rast.depth[q];
+    p_front = dp < dq || (dp == dq && tp < tq);
+  }
+  const std::size_t A = p_front ? p : q, B = p_front ? q : p;
+  const int T = ctx.rast.tri[A];
+  // Centre of A along the pair and the fixed coordinate across it.
+  const int ax = int(A % width), ay = int(A / width);
+  const double along_a = axis == 0 ? ax + 0.5 : ay + 0.5;
+  const double across = axis == 0 ? ay + 0.5 : ax + 0.5;
+  const double sgn = p_front ? 1.0 : -1.0;
+  Best best;
+  const int TB = ctx.rast.tri[B];
+  int shared = -1;
+  for (int e = 0; e < 3; ++e)
+    if (TB >= 0 && ctx.topo.adjacent(T, e) == TB) shared = e;
+  if (shared >= 0) {
+    // An interior edge: blend across it too, so that flat-shaded images stay continuous.
+    search_face(ctx, T, axis, along_a, across, sgn, &best, shared);
+    if (best.face < 0) return false;
+  } else {
+    // The silhouette edge may belong to a face near a silhouette vertex: search two rings.
+    search_face(ctx, T, axis, along_a, across, sgn, &best);
+    for (int e = 0; e < 3 && best.face < 0; ++e) {
+      const int n1 = ctx.topo.adjacent(T, e);
+      if (n1 < 0) continue;
+      search_face(ctx, n1, axis, along_a, across, sgn, &best);
+      for (int e2 = 0; e2 < 3; ++e2) {
+        const int n2 = ctx.topo.adjacent(n1, e2);
+        if (n2 >= 0 && n2 != T) search_face(ctx, n2, axis, along_a, across, sgn, &best);
+      }
+    }
+    if (best.face < 0) return false;
+  }
+  out->a_pix = A;
+  out->b_pix = B;
+  out->t = best.t;
+  out->dt = best.out == 0.0 ? 1.0 : 0.0;
+  out->va = ctx.F(best.face, best.edge);
+  out->vb = ctx.F(best.face, (best.edge + 1) % 3);
+  out->r = best.r;
+  out->k = best.k;
+  out->sgn = sgn;
+  out->axis = axis;
+  return true;
+}
+
+std::vector<Eigen::Vector2d> screen_positions(const Eigen::Ref<const MatX4d>& clip, int W, int H) {
+  std::vector<Eigen::Vector2d> s(clip.rows());
+  parallel_for(s.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const double w = clip(i, 3);
+      s[i] = Eigen::Vector2d((clip(i, 0) / w + 1.0) * 0.5 * W, (1.0 - clip(i, 1) / w) * 0.5 * H);
+    }
+  }, 4096);
+  return s;
+}
+
+// Calls f(crossing) for each of the up to four pairs of pixel (x, y) that have a crossing.
+template <typename Fn>
+void for_each_pair(const Context& ctx, int x, int y, Fn&& f) {
+  const int W = ctx.rast.width, H = ctx.rast.height;
+  const std::size_t pix = std::size_t(y) * W + x;
+  Crossing c;
+  if (x > 0 && analyse_pair(ctx, W, pix - 1, pix, 0, &c)) f(c);
+  if (x + 1 < W && analyse_pair(ctx, W, pix, pix + 1, 0, &c)) f(c);
+  if (y > 0 && analyse_pair(ctx, W, pix - W, pix, 1, &c)) f(c);
+  if (y + 1 < H && analyse_pair(ctx, W, pix, pix + W, 1, &c)) f(c);
+}
+
+// The receiving pixel of a crossing and its blend weight toward the other pixel's colour.
+inline void receiver(const Crossing& c, std::size_t* recv, std::size_t* src, double* weight,
+                     double* dweight_dt) {
+  if (c.t > 0.5) {
+    *recv = c.b_pix, *src = c.a_pix, *weight = c.t - 0.5, *dweight_dt = 1.0;
+  } else {
+    *recv = c.a_pix, *src = c.b_pix, *weight = 0.5 - c.t, *dweight_dt = -1.0;
+  }
+}
+
+}  // namespace
+
+RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F) {
+  RasterTopology topo;
+  const int nf = static_cast<int>(F.rows());
+  topo.opposite.setConstant(nf, 3, -1);
+  topo.adjacent.setConstant(nf, 3, -1);
+  // undirected edge -> (face, local edge) of the first face seen, or a count of -2 if > 2 faces
+  std::unordered_map<std::uint64_t, std::array<int, 3>> edges;  // face0, edge0, count
+  edges.reserve(std::size_t(nf) * 2);
+  auto key = [](int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+  };
+  for (int f = 0; f < nf; ++f) {
+    for (int e = 0; e < 3; ++e) {
+      auto [it, inserted] = edges.try_emplace(key(F(f, e), F(f, (e + 1) % 3)), std::array<int, 3>{f, e, 1});
+      if (!inserted) ++it->second[2];
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const auto& rec = edges.at(key(F(f, e), F(f, (e + 1) % 3)));
+      if (rec[2] != 2 || rec[0] == f) continue;
+      const int g = rec[0], ge = rec[1];
+      topo.opposite(f, e) = F(g, (ge + 2) % 3);
+      topo.opposite(g, ge) = F(f, (e + 2) % 3);
+      topo.adjacent(f, e) = g;
+      topo.adjacent(g, ge) = f;
+    }
+  }
+  return topo;
+}
+
+std::vector<double> antialias(const std::vector<double>& color, int channels,
+                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
+                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology) {
+  const int W = rast.width, H = rast.height, C = channels;
+  if (color.size() != std::size_t(rast.num_pixels()) * C)
+    throw InvalidInputError("antialias: colour buffer size does not match the image");
+  const auto screen = screen_positions(clip, W, H);
+  const Context ctx{rast, F, topology, screen};
+  std::vector<double> out = color;
+  parallel_for(H, [&](std::size_t b, std::size_t e) {
+    for (int y = int(b); y < int(e); ++y) {
+      for (int x = 0; x < W; ++x) {
+        const std::size_t pix = std::size_t(y) * W + x;
+        for_each_pair(ctx, x, y, [&](const Crossing& c) {
+          std::size_t recv, src;
+          double w, dw;
+          receiver(c, &recv, &src, &w, &dw);
+          if (recv != pix) return;
+          for (int ch = 0; ch < C; ++ch)
+            out[pix * C + ch] += w * (color[src * C + ch] - color[pix * C + ch]);
+        });
+      }
+    }
+  }, 4);
+  return out;
+}
+
+void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
+                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
+                        const RasterTopology& topology, const std::vector<double>& d_out,
+                        std::vector<double>* d_color, MatX4d* d_clip) {
+  const int W = rast.width, H = rast.height, C = channels;
+  if (d_out.size() != std::size_t(rast.num_pixels()) * C || color.size() != d_out.size())
+    throw InvalidInputError("antialias_backward: buffer sizes do not match the image");
+  const auto screen = screen_positions(clip, W, H);
+  const Context ctx{rast, F, topology, screen};
+  *d_color = d_out;
+  render_detail::GradientScatter<2> scatter;
+  scatter.reset(num_chunks(H, kRowsPerChunk));
+  parallel_chunks(H, kRowsPerChunk, [&](std::size_t chunk, std::size_t b, std::size_t e) {
+    for (int y = int(b); y < int(e); ++y) {
+      for (int x = 0; x < W; ++x) {
+        const std::size_t pix = std::size_t(y) * W + x;
+        for_each_pair(ctx, x, y, [&](const Crossing& c) {
+          std::size_t recv, src;
+          double w, dw;
+          receiver(c, &recv, &src, &w, &dw);
+          if (recv == pix) {
+            double gw = 0.0;
+            for (int ch = 0; ch < C; ++ch) {
+              const double g = d_out[pix * C + ch];
+              (*d_color)[pix * C + ch] -= w * g;
+              gw += g * (color[src * C + ch] - color[pix * C + ch]);
+            }
+            const double gx = gw * dw * c.dt * c.sgn;  // dL/d(crossing position along the pair)
+            if (gx == 0.0) return;
+            const double ga_along = gx * (1.0 - c.r), gb_along = gx * c.r;
+            const double ga_across = -gx * c.k * (1.0 - c.r), gb_across = -gx * c.k * c.r;
+            if (c.axis == 0) {
+              scatter.add(chunk, c.va, {ga_along, ga_across});
+              scatter.add(chunk, c.vb, {gb_along, gb_across});
+            } else {
+              scatter.add(chunk, c.va, {ga_across, ga_along});
+              scatter.add(chunk, c.vb, {gb_across, gb_along});
+            }
+          } else {  // this pixel is the source of the blend
+            for (int ch = 0; ch < C; ++ch) (*d_color)[pix * C + ch] += w * d_out[recv * C + ch];
+          }
+        });
+      }
+    }
+  });
+  scatter.merge([&](int v, const std::array<double, 2>& g) {
+    const double x = clip(v, 0), y = clip(v, 1), w = clip(v, 3);
+    (*d_clip)(v, 0) += g[0] * 0.5 * W / w;
+    (*d_clip)(v, 1) += -g[1] * 0.5 * H / w;
+    (*d_clip)(v, 3) += -g[0] * 0.5 * W * x / (w * w) + g[1] * 0.5 * H * y / (w * w);
+  });
+}
+
+}  // namespace gg

@@ -1,0 +1,49 @@
+// antialias: analytic silhouette coverage (nvdiffrast-style). It is what makes a rendered image a
+// continuous function of the silhouette, so its backward pass gives gradients that move
+// silhouette edges. Each pair of horizontally or vertically neighbouring pixels whose triangle ids
+// differ is examined: the front triangle is picked by depth, the triangle edge crossing the
+// segment between the two pixel centres is found, and if it is a silhouette edge (no neighbour
+// triangle across it, or the neighbour folds onto the same side in screen space) the two colours
+// are blended in proportion to where the edge crosses. Near silhouette vertices the crossing edge
+// may belong to a neighbour of the front triangle; faces up to two steps away are searched then.
+// Unlike nvdiffrast, pairs across an interior edge (the two triangles are neighbours) are blended
+// the same way: flat-shaded images are then continuous in the vertex positions and their gradient
+// includes the motion of interior edges; for continuous attributes the blend changes little.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "gg/render/rasterize.h"
+
+namespace gg {
+
+// Per face and edge, the vertex of the neighbouring triangle across that edge; -1 on boundary and
+// non-manifold edges. Edge k of face f runs from F(f, k) to F(f, (k + 1) % 3). Topology is fixed
+// during an optimisation, so build this once per mesh.
+struct RasterTopology {
+  MatX3i opposite;  // #F by 3
+  MatX3i adjacent;  // #F by 3: the neighbouring face across each edge, -1 where none
+};
+RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F);
+
+// Blending rule for a pair (A = pixel holding the front triangle, B = the other one) whose
+// silhouette edge crosses the segment between their centres at t in [0, 1] (0 at A's centre):
+// if t > 1/2, B is covered by the front triangle over (t - 1/2) of its extent along the pair and
+// becomes B + (t - 1/2)(A - B); if t < 1/2, A is uncovered over (1/2 - t) and becomes
+// A + (1/2 - t)(B - A). Every pixel adds the changes from its (up to four) pairs.
+//
+// color: `channels` values per pixel (row-major, interleaved); clip, F: as given to rasterize.
+std::vector<double> antialias(const std::vector<double>& color, int channels,
+                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
+                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology);
+
+// Backward of antialias. d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds the
+// silhouette gradient dL/dclip to *d_clip (#V by 4, sized by the caller).
+void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
+                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
+                        const RasterTopology& topology, const std::vector<double>& d_out,
+                        std::vector<double>* d_color, MatX4d* d_clip);
+
+}  // namespace gg
