@@ -1,6 +1,9 @@
+#include <cstdio>
 #include <string>
 
 #include "commands.h"
+#include "gg/eval/inspect.h"
+#include "gg/io/mesh_io.h"
 
 namespace gg::cli {
 
@@ -11,7 +14,9 @@ void register_inspect(CLI::App& app) {
   cmd->add_option("mesh", *path, "Mesh file (.obj, .ply, .gltf, .glb)")->required();
   cmd->add_flag("--json", *json, "Print one JSON object instead of text");
   cmd->callback([path, json] {
-    // Filled in once the topology module lands.
+    const nlohmann::json report = inspect_mesh(read_mesh(*path));
+    const std::string text = *json ? report.dump(2) + "\n" : format_inspect(report);
+    std::fputs(text.c_str(), stdout);
   });
 }
 

@@ -7,5 +7,7 @@
 namespace gg::cli {
 
 void register_inspect(CLI::App& app);
+void register_deform(CLI::App& app);
+void register_compare(CLI::App& app);
 
 }  // namespace gg::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "garment.\nExit codes: 0 ok, 2 usage error, 3 bad input, 4 internal error."};
   app.set_version_flag("--version", std::string("garmentgen ") + GG_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // global options such as --quiet may follow the subcommand
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "Print nothing but errors")->configurable(false);
   app.parse_complete_callback([&] {
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   });
 
   gg::cli::register_inspect(app);
+  gg::cli::register_deform(app);
+  gg::cli::register_compare(app);
 
   try {
     app.parse(argc, argv);

@@ -214,3 +214,51 @@ TriMesh make_icosphere(double r, int levels) {
 }
 
 }  // namespace gg
+
+namespace gg {
+
+TriMesh make_loft(const std::vector<LoftSection>& sections, int segments, int subdivisions) {
+  if (sections.size() < 2 || segments < 3 || subdivisions < 1) {
+    throw InvalidInputError("make_loft: need >= 2 sections, >= 3 segments, >= 1 subdivision");
+  }
+  // Interpolated rings, then the two poles.
+  std::vector<LoftSection> rings;
+  for (std::size_t s = 0; s + 1 < sections.size(); ++s) {
+    for (int k = 0; k < subdivisions; ++k) {
+      const double u = double(k) / subdivisions;
+      const LoftSection& a = sections[s];
+      const LoftSection& b = sections[s + 1];
+      rings.push_back({a.y + u * (b.y - a.y), a.rx + u * (b.rx - a.rx), a.rz + u * (b.rz - a.rz)});
+    }
+  }
+  rings.push_back(sections.back());
+  const int nr = int(rings.size());
+  MatX3d V(nr * segments + 2, 3);
+  for (int j = 0; j < nr; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      const double t = 2.0 * std::numbers::pi * i / segments;
+      V.row(j * segments + i) << rings[j].rx * std::sin(t), rings[j].y, rings[j].rz * std::cos(t);
+    }
+  }
+  const double gap = (rings.back().y - rings.front().y) / (nr - 1);
+  const int south = nr * segments, north = south + 1;
+  V.row(south) << 0, rings.front().y - 0.5 * gap, 0;
+  V.row(north) << 0, rings.back().y + 0.5 * gap, 0;
+  std::vector<Eigen::Vector3i> faces;
+  auto at = [&](int j, int i) { return j * segments + (i % segments); };
+  for (int i = 0; i < segments; ++i) faces.emplace_back(south, at(0, i + 1), at(0, i));
+  for (int j = 0; j + 1 < nr; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      faces.emplace_back(at(j, i), at(j, i + 1), at(j + 1, i + 1));
+      faces.emplace_back(at(j, i), at(j + 1, i + 1), at(j + 1, i));
+    }
+  }
+  for (int i = 0; i < segments; ++i) faces.emplace_back(at(nr - 1, i), at(nr - 1, i + 1), north);
+  TriMesh m;
+  m.V = std::move(V);
+  m.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(Eigen::Index(f)) = faces[f].transpose();
+  return m;
+}
+
+}  // namespace gg

@@ -2,6 +2,8 @@
 // All are counter-clockwise seen from outside / from +Z, and carry UVs.
 #pragma once
 
+#include <vector>
+
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -24,5 +26,21 @@ TriMesh make_sphere(double r, int segments, int rings);
 
 // An icosphere of radius r subdivided `levels` times (watertight, well-shaped triangles).
 TriMesh make_icosphere(double r, int levels);
+
+}  // namespace gg
+
+namespace gg {
+
+// One elliptical cross-section of a lofted solid: at height y, half-widths rx (along X) and rz
+// (along Z), centred on the Y axis.
+struct LoftSection {
+  double y, rx, rz;
+};
+
+// A watertight solid lofted through elliptical sections (ordered by increasing y), closed by a
+// pole below the first and above the last section: a coarse "guide" of a garment-like shape
+// (e.g. the body of a dress). `segments` around, `subdivisions` rings between two sections.
+// Euler characteristic 2.
+TriMesh make_loft(const std::vector<LoftSection>& sections, int segments, int subdivisions);
 
 }  // namespace gg

@@ -1,0 +1,307 @@
+#include "gg/deform/deform.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "gg/core/errors.h"
+#include "gg/core/log.h"
+#include "gg/core/rng.h"
+#include "gg/deform/adam.h"
+#include "gg/deform/align.h"
+#include "gg/deform/jacobian_deformer.h"
+#include "gg/deform/losses/chamfer_loss.h"
+#include "gg/deform/losses/jacobian_identity_loss.h"
+#include "gg/deform/losses/laplacian_loss.h"
+#include "gg/deform/losses/opening_loss.h"
+#include "gg/deform/losses/triangle_loss.h"
+#include "gg/geometry/sample_surface.h"
+#include "gg/mesh/boundary_loops.h"
+#include "gg/mesh/topology.h"
+#include "gg/mesh/weld.h"
+#include "gg/render/render_loss_2d.h"
+
+namespace gg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Accumulates wall time per named phase.
+struct Timer {
+  std::map<std::string, double> seconds;
+  template <typename Fn>
+  auto time(const std::string& name, Fn&& fn) {
+    const auto t0 = Clock::now();
+    if constexpr (std::is_void_v<decltype(fn())>) {
+      fn();
+      seconds[name] += seconds_since(t0);
+    } else {
+      auto r = fn();
+      seconds[name] += seconds_since(t0);
+      return r;
+    }
+  }
+};
+
+// The template as the solver sees it: positions welded (exports split vertices at UV seams, which
+// would tear the garment apart), degenerate faces removed.
+struct WorkingMesh {
+  MatX3d V;
+  MatX3i F;
+  Eigen::VectorXi map;  // input vertex -> working vertex
+  std::vector<std::string> actions;
+};
+
+WorkingMesh prepare_template(const TriMesh& templ) {
+  WorkingMesh w;
+  WeldResult weld = weld_positions(templ.V, templ.F, 1e-7);
+  w.V = std::move(weld.V);
+  w.map = std::move(weld.map);
+  if (weld.num_merged > 0) {
+    w.actions.push_back(fmt::format("welded {} vertices split at seams or duplicated", weld.num_merged));
+  }
+  const std::vector<int> degenerate = degenerate_faces(w.V, weld.F);
+  if (degenerate.empty()) {
+    w.F = std::move(weld.F);
+  } else {
+    std::vector<bool> drop(weld.F.rows(), false);
+    for (int f : degenerate) drop[f] = true;
+    w.F.resize(weld.F.rows() - Eigen::Index(degenerate.size()), 3);
+    Eigen::Index k = 0;
+    for (Eigen::Index f = 0; f < weld.F.rows(); ++f) {
+      if (!drop[f]) w.F.row(k++) = weld.F.row(f);
+    }
+    w.actions.push_back(fmt::format(
+        "ignored {} degenerate faces in the solve (they stay in the output)", degenerate.size()));
+  }
+  if (w.F.rows() == 0) throw InvalidInputError("template: every face is degenerate");
+  return w;
+}
+
+std::string format_status(const IterationLog& log) {
+  std::string s = fmt::format("loss {:.4g}", log.total);
+  for (const auto& [name, value] : log.terms) {
+    if (name == "scale" || name == "skipped") continue;
+    s += fmt::format(" {} {:.3g}", name, value);
+  }
+  return s;
+}
+
+bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+}  // namespace
+
+double chamfer_schedule(const DeformConfig& c, int i) {
+  if (i < c.cd_decay_start || c.iterations <= c.cd_decay_start + 1) return 1.0;
+  const double u = double(i - c.cd_decay_start) / double(c.iterations - 1 - c.cd_decay_start);
+  return 1.0 + (c.cd_decay_final - 1.0) * std::clamp(u, 0.0, 1.0);
+}
+
+DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg) {
+  validate(templ, "template");
+  validate(guide, "guide");
+  Timer timer;
+  const auto t_start = Clock::now();
+  DeformResult result;
+
+  // --- preparation -------------------------------------------------------------------------
+  WorkingMesh work = timer.time("prepare_template", [&] { return prepare_template(templ); });
+  result.preparation = work.actions;
+  // Frames from referenced vertices only, so stray unreferenced points do not move the box.
+  auto referenced_box = [](const MatX3d& V, const MatX3i& F) {
+    std::vector<bool> used(V.rows(), false);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) used[F(f, k)] = true;
+    MatX3d U(std::count(used.begin(), used.end(), true), 3);
+    Eigen::Index n = 0;
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+      if (used[v]) U.row(n++) = V.row(v);
+    return unit_box_frame(U);
+  };
+  const Similarity tframe = referenced_box(work.V, work.F);
+  const Similarity gframe = referenced_box(guide.V, guide.F);
+  const MatX3d V0 = tframe.to_frame(work.V);
+  const MatX3d G = gframe.to_frame(guide.V);
+  const MatX3i& F = work.F;
+
+  const JacobianDeformer deformer =
+      timer.time("factor", [&] { return JacobianDeformer(V0, F); });
+  result.solver = deformer.solver_name();
+  result.num_components = deformer.num_components();
+  if (result.num_components > 1) {
+    result.preparation.push_back(fmt::format(
+        "template has {} pieces; one vertex pinned per piece", result.num_components));
+  }
+
+  std::vector<std::vector<int>> loops;
+  for (const BoundaryLoop& loop : boundary_loops(V0, F)) {
+    if (loop.closed && loop.vertices.size() >= 3 && loop.area > 0.0) loops.push_back(loop.vertices);
+  }
+  result.num_openings = int(loops.size());
+
+  const LaplacianLoss lap(V0, F);
+  const TriangleLoss triag(V0, F);
+  const OpeningLoss opening(V0, loops);
+  ChamferLoss chamfer;
+  if (cfg.protect_openings && !loops.empty()) {
+    chamfer.set_protected_faces(rim_faces(int(V0.rows()), F, loops, 2));
+  }
+
+  // 2D supervision: a bank of guide renders from random cameras, K of them drawn per iteration.
+  Rng rng(cfg.seed);
+  const bool use_2d = cfg.weight("2d") > 0.0;
+  RenderLossOptions ropts;
+  ropts.views = cfg.views;
+  ropts.size = cfg.view_size;
+  RenderLoss2D render_loss(F, ropts);
+  std::vector<TargetView> bank;
+  if (use_2d) {
+    timer.time("guide_views", [&] {
+      Rng cam_rng(cfg.seed ^ 0x9e3779b97f4a7c15ull);
+      RenderLossOptions bank_opts = ropts;
+      bank_opts.views = std::max(48, cfg.views);
+      const std::vector<Camera> cams = RenderLoss2D(guide.F, bank_opts).sample_views(cam_rng);
+      for (const Camera& cam : cams) bank.push_back(render_target_view(G, guide.F, cam, ropts.render));
+    });
+  }
+
+  // --- optimisation ------------------------------------------------------------------------
+  const Eigen::Index nF = deformer.num_faces();
+  Eigen::MatrixXd P(3 * nF + 1, 3);  // stacked Jacobians and the translation row
+  P.topRows(3 * nF) = deformer.identity_jacobians();
+  P.row(3 * nF).setZero();
+  Eigen::MatrixXd best_P = P;
+  double best_total = std::numeric_limits<double>::infinity();
+  Adam adam(P.rows(), P.cols(), {.lr = cfg.learning_rate});
+
+  Progress progress("deform", cfg.iterations);
+  MatX3d V = V0, grad_V(V0.rows(), 3), g;
+  result.stop_reason = fmt::format("completed {} iterations", cfg.iterations);
+  for (int it = 0; it < cfg.iterations; ++it) {
+    IterationLog log;
+    log.iteration = it;
+    log.learning_rate = adam.lr();
+    const double sched = chamfer_schedule(cfg, it);
+    const double w_cd = cfg.weight("cd") * sched, w_cdrev = cfg.weight("cdrev") * sched;
+    V = timer.time("solve", [&] { return deformer.solve(P.topRows(3 * nF), P.row(3 * nF)); });
+    grad_V.setZero();
+    double total = 0.0;
+
+    if (w_cd > 0.0 || w_cdrev > 0.0) {
+      timer.time("chamfer", [&] {
+        const SurfaceSamples gs = sample_surface(G, guide.F, cfg.guide_samples, rng);
+        chamfer.set_guide_points(gs.points);
+        const SurfaceSamples ms = sample_surface(V, F, cfg.mesh_samples, rng);
+        const ChamferValue cv = chamfer.evaluate(V, F, ms, {w_cd, w_cdrev}, &g);
+        log.terms["cd"] = cv.forward;
+        log.terms["cdrev"] = cv.reverse;
+        log.terms["skipped"] = cv.num_skipped;
+        total += w_cd * cv.forward + w_cdrev * cv.reverse;
+        grad_V += g;
+      });
+    }
+    if (cfg.weight("lap") > 0.0) {
+      timer.time("lap", [&] {
+        const double e = lap.evaluate(V, &g);
+        log.terms["lap"] = e;
+        total += cfg.weight("lap") * e;
+        grad_V += cfg.weight("lap") * g;
+      });
+    }
+    if (cfg.weight("triag") > 0.0) {
+      timer.time("triag", [&] {
+        const TriangleLossValue tv = triag.evaluate(V, &g);
+        log.terms["triag"] = tv.total();
+        log.terms["scale"] = tv.scale;
+        total += cfg.weight("triag") * tv.total();
+        grad_V += cfg.weight("triag") * g;
+      });
+    }
+    if (cfg.weight("open") > 0.0 && !loops.empty()) {
+      timer.time("open", [&] {
+        const double e = opening.evaluate(V, &g);
+        log.terms["open"] = e;
+        total += cfg.weight("open") * e;
+        grad_V += cfg.weight("open") * g;
+      });
+    }
+    if (use_2d) {
+      timer.time("2d", [&] {
+        std::vector<TargetView> targets;
+        for (int k = 0; k < cfg.views; ++k) {
+          targets.push_back(bank[std::size_t(rng.next() % bank.size())]);
+        }
+        const double e = render_loss.value_and_grad(V, targets, &g);
+        log.terms["2d"] = e;
+        total += cfg.weight("2d") * e;
+        grad_V += cfg.weight("2d") * g;
+      });
+    }
+
+    Eigen::RowVector3d grad_t;
+    Eigen::MatrixXd grad_P(P.rows(), 3);
+    timer.time("backward", [&] {
+      grad_P.topRows(3 * nF) = deformer.backward(grad_V, &grad_t);
+      grad_P.row(3 * nF) = grad_t;
+    });
+    if (cfg.weight("jac") > 0.0) {
+      Eigen::MatrixXd gj;
+      const double e = jacobian_identity_loss(P.topRows(3 * nF), deformer.areas(), &gj);
+      log.terms["jac"] = e;
+      total += cfg.weight("jac") * e;
+      grad_P.topRows(3 * nF) += cfg.weight("jac") * gj;
+    }
+    log.total = total;
+
+    if (!std::isfinite(total) || !finite(grad_P)) {
+      if (result.rollbacks >= cfg.max_rollbacks) {
+        result.stop_reason = fmt::format(
+            "stopped at iteration {}: non-finite loss after {} rollbacks", it, result.rollbacks);
+        break;
+      }
+      ++result.rollbacks;
+      P = best_P;
+      adam.reset();
+      adam.set_lr(adam.lr() * cfg.rollback_lr_factor);
+      warn("deform: non-finite loss at iteration {}; back to the best iterate, step {:.3g}", it,
+           adam.lr());
+      continue;
+    }
+    if (total < best_total) {
+      best_total = total;
+      best_P = P;
+    }
+    result.history.push_back(log);
+    result.iterations_run = it + 1;
+    timer.time("adam", [&] { adam.step(P, grad_P); });
+    progress.update(it + 1, format_status(log));
+  }
+  V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
+  if (!V.allFinite()) {
+    V = deformer.solve(best_P.topRows(3 * nF), best_P.row(3 * nF));
+    result.stop_reason += "; final iterate was not finite, best iterate returned";
+  }
+  progress.finish(result.history.empty() ? result.stop_reason : format_status(result.history.back()));
+
+  // --- back to the template's layout and the guide's frame ---------------------------------
+  const Eigen::VectorXd ratios = opening.relative_ratios(V);
+  result.opening_ratio.assign(ratios.data(), ratios.data() + ratios.size());
+  const MatX3d Vg = gframe.from_frame(V);
+  result.V.resize(templ.V.rows(), 3);
+  for (Eigen::Index v = 0; v < templ.V.rows(); ++v) result.V.row(v) = Vg.row(work.map(v));
+
+  nlohmann::json t;
+  for (const auto& [name, s] : timer.seconds) t[name] = s;
+  t["total"] = seconds_since(t_start);
+  result.timings = t;
+  return result;
+}
+
+}  // namespace gg
