@@ -60,7 +60,7 @@ class JacobianDeformer {
   // 3#F by 3 stack of identity blocks: solve(identity_jacobians(), 0) == V0 (to ~1e-10).
   Eigen::MatrixXd identity_jacobians() const;
 
-  // Vertices from Jacobians (J: 3#F by 3, t: translation). Two sparse products and one
+  // Vertices from Jacobians (J: 3#F by 3, t: translation). One sparse product and one
   // 3-column back-substitution with the factor computed in the constructor.
   MatX3d solve(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::RowVector3d& t) const;
 
