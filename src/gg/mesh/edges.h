@@ -25,7 +25,9 @@ struct EdgeTopology {
   int num_edges() const { return static_cast<int>(E.rows()); }
   int num_edge_faces(int e) const { return edge_face_start[e + 1] - edge_face_start[e]; }
   // True when face f (which contains edge e at corner k) runs along it from E(e,0) to E(e,1).
-  bool runs_forward(const MatX3i& F, int e, int f, int k) const { return F(f, k) == E(e, 0); }
+  bool runs_forward(const Eigen::Ref<const MatX3i>& F, int e, int f, int k) const {
+    return F(f, k) == E(e, 0);
+  }
 };
 
 // Builds the edge table of F (indices must be valid; O(F log F)).
