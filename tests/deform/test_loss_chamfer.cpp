@@ -18,7 +18,8 @@ gg::ChamferValue brute_force(const MatX3d& P, const MatX3d& Q, const Eigen::Vect
   gg::ChamferValue v;
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
     double best = std::numeric_limits<double>::max();
-    for (Eigen::Index j = 0; j < Q.rows(); ++j) best = std::min(best, (P.row(i) - Q.row(j)).squaredNorm());
+    for (Eigen::Index j = 0; j < Q.rows(); ++j)
+      best = std::min(best, (P.row(i) - Q.row(j)).squaredNorm());
     v.forward += best;
   }
   v.forward /= double(P.rows());
@@ -45,7 +46,8 @@ TEST(ChamferLoss, MatchesBruteForce) {
   const gg::TriMesh m = gg::make_icosphere(1.0, 2);
   gg::Rng rng(1);
   const auto s = gg::sample_surface(m.V, m.F, 400, rng);
-  const MatX3d Q = 1.3 * gg::make_sphere(1.0, 16, 10).V + gg::test::jitter(MatX3d::Zero(152, 3), 0.1, 4);
+  const MatX3d Q =
+      1.3 * gg::make_sphere(1.0, 16, 10).V + gg::test::jitter(MatX3d::Zero(152, 3), 0.1, 4);
   gg::ChamferLoss loss(Q);
   const auto v = loss.evaluate(m.V, m.F, s, {}, nullptr);
   const auto ref = brute_force(s.points, Q, s.face, {});
@@ -159,7 +161,9 @@ TEST(ChamferLoss, OpeningProtectionSkipsGuideSamplesNearestToRims) {
   loss.evaluate(tube.V, tube.F, s, {0.0, 1.0}, &G0);
   double inward0 = 0.0;
   for (const auto& loop : gg::test::tube_loops(seg, rings)) {
-    for (int vi : loop) inward0 = std::max(inward0, G0.row(vi).dot(Eigen::RowVector3d(tube.V(vi, 0), 0.0, tube.V(vi, 2))));
+    for (int vi : loop)
+      inward0 =
+          std::max(inward0, G0.row(vi).dot(Eigen::RowVector3d(tube.V(vi, 0), 0.0, tube.V(vi, 2))));
   }
   EXPECT_LT(inward, 0.1 * inward0);
 }

@@ -71,7 +71,8 @@ inline double fd_max_rel_error(const std::function<double(const MatX3d&)>& E, co
     const MatX3d d = random_direction(x.rows(), rng);
     const double fd = (E(x + h * d) - E(x - h * d)) / (2.0 * h);
     const double an = (grad.array() * d.array()).sum();
-    worst = std::max(worst, std::abs(fd - an) / std::max({std::abs(an), std::abs(fd), 1e-3 * gnorm}));
+    worst =
+        std::max(worst, std::abs(fd - an) / std::max({std::abs(an), std::abs(fd), 1e-3 * gnorm}));
   }
   return worst;
 }

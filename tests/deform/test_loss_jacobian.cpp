@@ -34,8 +34,11 @@ TEST(JacobianIdentityLoss, RejectsBadInput) {
   const Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, 3);
   EXPECT_THROW(gg::jacobian_identity_loss(J, Eigen::Vector3d(1, 1, 1), nullptr),
                gg::InvalidInputError);
-  EXPECT_THROW(gg::jacobian_identity_loss(J, Eigen::Vector2d(0, 0), nullptr), gg::InvalidInputError);
-  EXPECT_THROW(gg::jacobian_identity_loss(J, Eigen::Vector2d(-1, 2), nullptr), gg::InvalidInputError);
-  EXPECT_THROW(gg::jacobian_identity_loss(Eigen::MatrixXd::Zero(6, 2), Eigen::Vector2d(1, 1), nullptr),
+  EXPECT_THROW(gg::jacobian_identity_loss(J, Eigen::Vector2d(0, 0), nullptr),
                gg::InvalidInputError);
+  EXPECT_THROW(gg::jacobian_identity_loss(J, Eigen::Vector2d(-1, 2), nullptr),
+               gg::InvalidInputError);
+  EXPECT_THROW(
+      gg::jacobian_identity_loss(Eigen::MatrixXd::Zero(6, 2), Eigen::Vector2d(1, 1), nullptr),
+      gg::InvalidInputError);
 }

@@ -93,7 +93,8 @@ TEST(OpeningLoss, GradientMatchesFiniteDifferences) {
     {
       OpeningLoss loss(tube.V, loops, {.one_sided = one_sided});
       // Both loops pinched (one-sided term active on both) plus noise, out of plane too.
-      const MatX3d V = gg::test::jitter(squeeze(squeeze(tube.V, loops[0], 0.6), loops[1], 0.3), 0.03, 1);
+      const MatX3d V =
+          gg::test::jitter(squeeze(squeeze(tube.V, loops[0], 0.6), loops[1], 0.3), 0.03, 1);
       MatX3d G;
       ASSERT_GT(loss.evaluate(V, &G), 0.0);
       auto E = [&](const MatX3d& X) { return loss.evaluate(X, nullptr); };

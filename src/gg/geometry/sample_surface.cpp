@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <Eigen/Geometry>
 
 #include "gg/core/errors.h"
 
@@ -21,9 +21,9 @@ SurfaceSamples sample_surface(const Eigen::Ref<const MatX3d>& V, const Eigen::Re
   for (Eigen::Index f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) {
       if (F(f, k) < 0 || F(f, k) >= nv) {
-        throw InvalidInputError(fmt::format(
-            "sample_surface: face {} references vertex {}, but there are {} vertices", f, F(f, k),
-            nv));
+        throw InvalidInputError(
+            fmt::format("sample_surface: face {} references vertex {}, but there are {} vertices",
+                        f, F(f, k), nv));
       }
     }
     const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
@@ -70,8 +70,8 @@ MatX3d sample_points(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const M
   MatX3d P(face.size(), 3);
   for (Eigen::Index i = 0; i < face.size(); ++i) {
     const int f = face(i);
-    P.row(i) = bary(i, 0) * V.row(F(f, 0)) + bary(i, 1) * V.row(F(f, 1)) +
-               bary(i, 2) * V.row(F(f, 2));
+    P.row(i) =
+        bary(i, 0) * V.row(F(f, 0)) + bary(i, 1) * V.row(F(f, 1)) + bary(i, 2) * V.row(F(f, 2));
   }
   return P;
 }

@@ -36,6 +36,7 @@ constexpr std::size_t kLeafSize = 10;
 constexpr std::size_t kQueryGrain = 512;
 
 // For every row of `queries`, the index of and squared distance to its nearest point in `tree`.
+// Each query is independent, so the result does not depend on the thread count.
 void nearest_all(const KdTree& tree, const RowPoints& queries, std::vector<std::uint32_t>& idx,
                  std::vector<double>& d2) {
   const std::size_t n = static_cast<std::size_t>(queries.rows());
@@ -75,7 +76,8 @@ void ChamferLoss::set_guide_points(const Eigen::Ref<const MatX3d>& Q) {
   auto g = std::make_unique<GuideIndex>();
   g->Q = Q;
   g->cloud.pts = &g->Q;
-  g->tree = std::make_unique<KdTree>(3, g->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+  g->tree =
+      std::make_unique<KdTree>(3, g->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   guide_ = std::move(g);
 }
 
@@ -96,9 +98,10 @@ ChamferValue ChamferLoss::evaluate(const Eigen::Ref<const MatX3d>& V,
     throw InvalidInputError("chamfer_loss: samples have different face and barycentric counts");
   }
   if (!protected_.empty() && static_cast<Eigen::Index>(protected_.size()) != F.rows()) {
-    throw InvalidInputError(fmt::format("chamfer_loss: protected-face mask has {} entries, the "
-                                        "mesh has {} faces",
-                                        protected_.size(), F.rows()));
+    throw InvalidInputError(
+        fmt::format("chamfer_loss: protected-face mask has {} entries, the "
+                    "mesh has {} faces",
+                    protected_.size(), F.rows()));
   }
   const RowPoints& Q = guide_->Q;
   const Eigen::Index m = Q.rows();
@@ -172,8 +175,8 @@ std::vector<bool> rim_faces(int num_vertices, const Eigen::Ref<const MatX3i>& F,
   for (const auto& loop : loops) {
     for (int v : loop) {
       if (v < 0 || v >= num_vertices) {
-        throw InvalidInputError(fmt::format("rim_faces: loop vertex {} out of range (#V = {})", v,
-                                            num_vertices));
+        throw InvalidInputError(
+            fmt::format("rim_faces: loop vertex {} out of range (#V = {})", v, num_vertices));
       }
       mark[static_cast<std::size_t>(v)] = true;
     }
@@ -182,7 +185,8 @@ std::vector<bool> rim_faces(int num_vertices, const Eigen::Ref<const MatX3i>& F,
   for (int r = 0; r < rings; ++r) {
     // Faces touching a marked vertex, then grow the vertex set by those faces' vertices.
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      if (mark[F(f, 0)] || mark[F(f, 1)] || mark[F(f, 2)]) faces[static_cast<std::size_t>(f)] = true;
+      if (mark[F(f, 0)] || mark[F(f, 1)] || mark[F(f, 2)])
+        faces[static_cast<std::size_t>(f)] = true;
     }
     if (r + 1 == rings) break;
     for (Eigen::Index f = 0; f < F.rows(); ++f) {

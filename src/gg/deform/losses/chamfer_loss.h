@@ -63,8 +63,7 @@ class ChamferLoss {
   // Throws InvalidInputError when no guide points are set, the samples are empty, or the
   // protected-face mask does not have #F entries.
   ChamferValue evaluate(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
-                        const SurfaceSamples& samples, const ChamferWeights& w,
-                        MatX3d* grad) const;
+                        const SurfaceSamples& samples, const ChamferWeights& w, MatX3d* grad) const;
 
  private:
   struct GuideIndex;

@@ -13,9 +13,10 @@ double jacobian_identity_loss(const Eigen::Ref<const Eigen::MatrixXd>& J,
                               Eigen::MatrixXd* grad) {
   const Eigen::Index nf = face_areas.size();
   if (J.rows() != 3 * nf || J.cols() != 3) {
-    throw InvalidInputError(fmt::format("jacobian_identity_loss: J is {} by {}, expected {} by 3 "
-                                        "for {} faces",
-                                        J.rows(), J.cols(), 3 * nf, nf));
+    throw InvalidInputError(
+        fmt::format("jacobian_identity_loss: J is {} by {}, expected {} by 3 "
+                    "for {} faces",
+                    J.rows(), J.cols(), 3 * nf, nf));
   }
   const double total = face_areas.sum();
   if (!(total > 0.0) || !std::isfinite(total) || (face_areas.array() < 0.0).any()) {

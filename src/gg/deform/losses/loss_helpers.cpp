@@ -33,9 +33,10 @@ void check_faces(const Eigen::Ref<const MatX3i>& F, Eigen::Index num_vertices,
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       if (F(f, k) < 0 || F(f, k) >= num_vertices) {
-        throw InvalidInputError(fmt::format("{}: face {} references vertex {}, but there are {} "
-                                            "vertices",
-                                            who, f, F(f, k), num_vertices));
+        throw InvalidInputError(
+            fmt::format("{}: face {} references vertex {}, but there are {} "
+                        "vertices",
+                        who, f, F(f, k), num_vertices));
       }
     }
   }

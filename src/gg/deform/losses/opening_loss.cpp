@@ -4,8 +4,8 @@
 #include <cmath>
 #include <utility>
 
-#include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <Eigen/Geometry>
 
 #include "gg/core/errors.h"
 
@@ -36,7 +36,8 @@ double loop_ratio(const Eigen::Ref<const MatX3d>& V, const std::vector<int>& loo
   const double r = area / (per * per);
   if (dr) {
     dr->assign(n, Eigen::RowVector3d::Zero());
-    const Eigen::RowVector3d shat = s > 0.0 ? Eigen::RowVector3d(S / s) : Eigen::RowVector3d::Zero();
+    const Eigen::RowVector3d shat =
+        s > 0.0 ? Eigen::RowVector3d(S / s) : Eigen::RowVector3d::Zero();
     const double ca = 1.0 / (per * per), cp = -2.0 * area / (per * per * per);
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::RowVector3d pm = V.row(loop[(i + n - 1) % n]), p = V.row(loop[i]),
@@ -71,9 +72,9 @@ OpeningLoss::OpeningLoss(const Eigen::Ref<const MatX3d>& V0, std::vector<std::ve
     }
     for (int v : loop) {
       if (v < 0 || v >= num_vertices_) {
-        throw InvalidInputError(fmt::format(
-            "opening_loss: loop {} references vertex {}, but there are {} vertices", l, v,
-            num_vertices_));
+        throw InvalidInputError(
+            fmt::format("opening_loss: loop {} references vertex {}, but there are {} vertices", l,
+                        v, num_vertices_));
       }
     }
     const double r0 = loop_ratio(V0, loop, nullptr);
@@ -120,7 +121,8 @@ double OpeningLoss::evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad) co
 Eigen::VectorXd OpeningLoss::relative_ratios(const Eigen::Ref<const MatX3d>& V) const {
   Eigen::VectorXd out(static_cast<Eigen::Index>(loops_.size()));
   for (std::size_t l = 0; l < loops_.size(); ++l) {
-    out(static_cast<Eigen::Index>(l)) = loop_ratio(V, loops_[l], nullptr) / r0_(static_cast<Eigen::Index>(l));
+    out(static_cast<Eigen::Index>(l)) =
+        loop_ratio(V, loops_[l], nullptr) / r0_(static_cast<Eigen::Index>(l));
   }
   return out;
 }

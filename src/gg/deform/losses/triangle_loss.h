@@ -34,9 +34,9 @@ struct TriangleLossOptions {
 };
 
 struct TriangleLossValue {
-  double edge = 0.0;   // E_edge
-  double area = 0.0;   // E_area
-  double scale = 1.0;  // s*, the best-fit global scale of the edges
+  double edge = 0.0;            // E_edge
+  double area = 0.0;            // E_area
+  double scale = 1.0;           // s*, the best-fit global scale of the edges
   int num_penalised_faces = 0;  // faces with a_f < tau
   double total() const { return edge + area; }
 };
