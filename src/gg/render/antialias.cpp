@@ -1,6 +1,7 @@
 #include "gg/render/antialias.h"
 
 #include <algorithm>
+#include <memory>
 #include <array>
 #include <cstdint>
 #include <unordered_map>
@@ -16,7 +17,7 @@ constexpr int kRowsPerChunk = 8;
 
 // One examined pixel pair whose silhouette edge crosses between the centres.
 struct Crossing {
-  std::size_t a_pix = 0, b_pix = 0;  // front pixel A, other pixel B
+  int a_pix = 0, b_pix = 0;          // front pixel A, other pixel B
   double t = 0.0;                    // crossing parameter, 0 at A's centre, 1 at B's
   double dt = 1.0;                   // 0 where t was clamped into [0, 1]
   int va = -1, vb = -1;              // edge vertices
@@ -116,7 +117,10 @@ bool analyse_pair(const Context& ctx, int width, std::size_t p, std::size_t q, i
   } else {
     // The silhouette edge may belong to a face near a silhouette vertex: search two rings.
     search_face(ctx, T, axis, along_a, across, sgn, &best);
-    for (int e = 0; e < 3 && best.face < 0; ++e) {
+    bool touching = false;  // T and B's triangle meet at a vertex: both on the visible surface
+    for (int i = 0; i < 3 && TB >= 0; ++i)
+      for (int j = 0; j < 3; ++j) touching |= ctx.F(T, i) == ctx.F(TB, j);
+    for (int e = 0; e < 3 && best.face < 0 && !touching; ++e) {
       const int n1 = ctx.topo.adjacent(T, e);
       if (n1 < 0) continue;
       search_face(ctx, n1, axis, along_a, across, sgn, &best);
@@ -127,8 +131,8 @@ bool analyse_pair(const Context& ctx, int width, std::size_t p, std::size_t q, i
     }
     if (best.face < 0) return false;
   }
-  out->a_pix = A;
-  out->b_pix = B;
+  out->a_pix = int(A);
+  out->b_pix = int(B);
   out->t = best.t;
   out->dt = best.out == 0.0 ? 1.0 : 0.0;
   out->va = ctx.F(best.face, best.edge);
@@ -140,28 +144,76 @@ bool analyse_pair(const Context& ctx, int width, std::size_t p, std::size_t q, i
   return true;
 }
 
-std::vector<Eigen::Vector2d> screen_positions(const Eigen::Ref<const MatX4d>& clip, int W, int H) {
-  std::vector<Eigen::Vector2d> s(clip.rows());
+void screen_positions(const Eigen::Ref<const MatX4d>& clip, int W, int H,
+                      std::vector<Eigen::Vector2d>* out) {
+  std::vector<Eigen::Vector2d>& s = *out;
+  s.resize(clip.rows());
   parallel_for(s.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const double w = clip(i, 3);
       s[i] = Eigen::Vector2d((clip(i, 0) / w + 1.0) * 0.5 * W, (1.0 - clip(i, 1) / w) * 0.5 * H);
     }
   }, 4096);
-  return s;
 }
 
-// Calls f(crossing) for each of the up to four pairs of pixel (x, y) that have a crossing.
-template <typename Fn>
-void for_each_pair(const Context& ctx, int x, int y, Fn&& f) {
-  const int W = ctx.rast.width, H = ctx.rast.height;
-  const std::size_t pix = std::size_t(y) * W + x;
-  Crossing c;
-  if (x > 0 && analyse_pair(ctx, W, pix - 1, pix, 0, &c)) f(c);
-  if (x + 1 < W && analyse_pair(ctx, W, pix, pix + 1, 0, &c)) f(c);
-  if (y > 0 && analyse_pair(ctx, W, pix - W, pix, 1, &c)) f(c);
-  if (y + 1 < H && analyse_pair(ctx, W, pix, pix + W, 1, &c)) f(c);
-}
+}  // namespace
+
+// Crossings of the last forward pass, each pair analysed once: pair 2 * pix is (pix, pix + 1),
+// pair 2 * pix + 1 is (pix, pix + W). index[pair] is the position in the list of the chunk of rows
+// holding pix, or -1; lists are filled in pixel order within a chunk, so nothing depends on the
+// thread count.
+struct Antialiaser::Impl {
+  int width = 0, height = 0;
+  std::vector<Eigen::Vector2d> screen;
+  std::vector<std::vector<Crossing>> lists;
+  std::vector<int> index;
+  render_detail::GradientScatter<2> scatter;
+
+  void analyse(const Context& ctx) {
+    const int W = width, H = height;
+    const std::size_t nc = num_chunks(H, kRowsPerChunk);
+    if (lists.size() < nc) lists.resize(nc);
+    index.resize(2 * std::size_t(W) * H);
+    parallel_chunks(H, kRowsPerChunk, [&](std::size_t chunk, std::size_t b, std::size_t e) {
+      auto& out = lists[chunk];
+      out.clear();
+      Crossing c;
+      for (int y = int(b); y < int(e); ++y) {
+        for (int x = 0; x < W; ++x) {
+          const std::size_t pix = std::size_t(y) * W + x;
+          int& ih = index[2 * pix];
+          int& iv = index[2 * pix + 1];
+          ih = iv = -1;
+          if (x + 1 < W && analyse_pair(ctx, W, pix, pix + 1, 0, &c)) {
+            ih = int(out.size());
+            out.push_back(c);
+          }
+          if (y + 1 < H && analyse_pair(ctx, W, pix, pix + W, 1, &c)) {
+            iv = int(out.size());
+            out.push_back(c);
+          }
+        }
+      }
+    });
+  }
+
+  // Calls f(crossing) for each of the up to four pairs of pixel (x, y) that have a crossing.
+  template <typename Fn>
+  void for_each_pair(int x, int y, Fn&& f) const {
+    const int W = width, H = height;
+    const std::size_t pix = std::size_t(y) * W + x;
+    auto visit = [&](std::size_t pair, int row) {
+      const int i = index[pair];
+      if (i >= 0) f(lists[row / kRowsPerChunk][i]);
+    };
+    if (x > 0) visit(2 * (pix - 1), y);
+    if (x + 1 < W) visit(2 * pix, y);
+    if (y > 0) visit(2 * (pix - W) + 1, y - 1);
+    if (y + 1 < H) visit(2 * pix + 1, y);
+  }
+};
+
+namespace {
 
 // The receiving pixel of a crossing and its blend weight toward the other pixel's colour.
 inline void receiver(const Crossing& c, std::size_t* recv, std::size_t* src, double* weight,
@@ -207,50 +259,59 @@ RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F) {
   return topo;
 }
 
-std::vector<double> antialias(const std::vector<double>& color, int channels,
-                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
-                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology) {
+Antialiaser::Antialiaser() : impl_(std::make_unique<Impl>()) {}
+Antialiaser::~Antialiaser() = default;
+Antialiaser::Antialiaser(const Antialiaser&) : impl_(std::make_unique<Impl>()) {}
+Antialiaser& Antialiaser::operator=(const Antialiaser&) {
+  impl_ = std::make_unique<Impl>();
+  return *this;
+}
+
+void Antialiaser::forward(const std::vector<double>& color, int channels,
+                          const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
+                          const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology,
+                          std::vector<double>* out) {
   const int W = rast.width, H = rast.height, C = channels;
   if (color.size() != std::size_t(rast.num_pixels()) * C)
     throw InvalidInputError("antialias: colour buffer size does not match the image");
-  const auto screen = screen_positions(clip, W, H);
-  const Context ctx{rast, F, topology, screen};
-  std::vector<double> out = color;
+  Impl& m = *impl_;
+  m.width = W;
+  m.height = H;
+  screen_positions(clip, W, H, &m.screen);
+  const Context ctx{rast, F, topology, m.screen};
+  m.analyse(ctx);
+  *out = color;
   parallel_for(H, [&](std::size_t b, std::size_t e) {
     for (int y = int(b); y < int(e); ++y) {
       for (int x = 0; x < W; ++x) {
         const std::size_t pix = std::size_t(y) * W + x;
-        for_each_pair(ctx, x, y, [&](const Crossing& c) {
+        m.for_each_pair(x, y, [&](const Crossing& c) {
           std::size_t recv, src;
           double w, dw;
           receiver(c, &recv, &src, &w, &dw);
           if (recv != pix) return;
           for (int ch = 0; ch < C; ++ch)
-            out[pix * C + ch] += w * (color[src * C + ch] - color[pix * C + ch]);
+            (*out)[pix * C + ch] += w * (color[src * C + ch] - color[pix * C + ch]);
         });
       }
     }
   }, 4);
-  return out;
 }
 
-void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
-                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-                        const RasterTopology& topology, const std::vector<double>& d_out,
-                        std::vector<double>* d_color, MatX4d* d_clip) {
-  const int W = rast.width, H = rast.height, C = channels;
-  if (d_out.size() != std::size_t(rast.num_pixels()) * C || color.size() != d_out.size())
+void Antialiaser::backward(const std::vector<double>& color, int channels,
+                           const Eigen::Ref<const MatX4d>& clip, const std::vector<double>& d_out,
+                           std::vector<double>* d_color, MatX4d* d_clip) {
+  Impl& m = *impl_;
+  const int W = m.width, H = m.height, C = channels;
+  if (d_out.size() != std::size_t(W) * H * C || color.size() != d_out.size())
     throw InvalidInputError("antialias_backward: buffer sizes do not match the image");
-  const auto screen = screen_positions(clip, W, H);
-  const Context ctx{rast, F, topology, screen};
   *d_color = d_out;
-  render_detail::GradientScatter<2> scatter;
-  scatter.reset(num_chunks(H, kRowsPerChunk));
+  m.scatter.reset(num_chunks(H, kRowsPerChunk));
   parallel_chunks(H, kRowsPerChunk, [&](std::size_t chunk, std::size_t b, std::size_t e) {
     for (int y = int(b); y < int(e); ++y) {
       for (int x = 0; x < W; ++x) {
         const std::size_t pix = std::size_t(y) * W + x;
-        for_each_pair(ctx, x, y, [&](const Crossing& c) {
+        m.for_each_pair(x, y, [&](const Crossing& c) {
           std::size_t recv, src;
           double w, dw;
           receiver(c, &recv, &src, &w, &dw);
@@ -266,11 +327,11 @@ void antialias_backward(const std::vector<double>& color, int channels, const Ra
             const double ga_along = gx * (1.0 - c.r), gb_along = gx * c.r;
             const double ga_across = -gx * c.k * (1.0 - c.r), gb_across = -gx * c.k * c.r;
             if (c.axis == 0) {
-              scatter.add(chunk, c.va, {ga_along, ga_across});
-              scatter.add(chunk, c.vb, {gb_along, gb_across});
+              m.scatter.add(chunk, c.va, {ga_along, ga_across});
+              m.scatter.add(chunk, c.vb, {gb_along, gb_across});
             } else {
-              scatter.add(chunk, c.va, {ga_across, ga_along});
-              scatter.add(chunk, c.vb, {gb_across, gb_along});
+              m.scatter.add(chunk, c.va, {ga_across, ga_along});
+              m.scatter.add(chunk, c.vb, {gb_across, gb_along});
             }
           } else {  // this pixel is the source of the blend
             for (int ch = 0; ch < C; ++ch) (*d_color)[pix * C + ch] += w * d_out[recv * C + ch];
@@ -279,12 +340,31 @@ void antialias_backward(const std::vector<double>& color, int channels, const Ra
       }
     }
   });
-  scatter.merge([&](int v, const std::array<double, 2>& g) {
+  m.scatter.merge([&](int v, const std::array<double, 2>& g) {
     const double x = clip(v, 0), y = clip(v, 1), w = clip(v, 3);
     (*d_clip)(v, 0) += g[0] * 0.5 * W / w;
     (*d_clip)(v, 1) += -g[1] * 0.5 * H / w;
     (*d_clip)(v, 3) += -g[0] * 0.5 * W * x / (w * w) + g[1] * 0.5 * H * y / (w * w);
   });
+}
+
+std::vector<double> antialias(const std::vector<double>& color, int channels,
+                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
+                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology) {
+  Antialiaser a;
+  std::vector<double> out;
+  a.forward(color, channels, rast, clip, F, topology, &out);
+  return out;
+}
+
+void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
+                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
+                        const RasterTopology& topology, const std::vector<double>& d_out,
+                        std::vector<double>* d_color, MatX4d* d_clip) {
+  Antialiaser a;
+  std::vector<double> out;
+  a.forward(color, channels, rast, clip, F, topology, &out);
+  a.backward(color, channels, clip, d_out, d_color, d_clip);
 }
 
 }  // namespace gg

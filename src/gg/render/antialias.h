@@ -11,6 +11,7 @@
 // includes the motion of interior edges; for continuous attributes the blend changes little.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +39,29 @@ RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F);
 std::vector<double> antialias(const std::vector<double>& color, int channels,
                               const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
                               const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology);
+
+// The op with its buffers kept between calls (one instance per concurrent view): backward() reuses
+// the crossings found by the last forward(), which must have been given the same inputs. Copies
+// start with empty buffers.
+class Antialiaser {
+ public:
+  Antialiaser();
+  ~Antialiaser();
+  Antialiaser(const Antialiaser&);
+  Antialiaser& operator=(const Antialiaser&);
+
+  void forward(const std::vector<double>& color, int channels, const RasterOutput& rast,
+               const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
+               const RasterTopology& topology, std::vector<double>* out);
+  // d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds dL/dclip to *d_clip.
+  void backward(const std::vector<double>& color, int channels,
+                const Eigen::Ref<const MatX4d>& clip, const std::vector<double>& d_out,
+                std::vector<double>* d_color, MatX4d* d_clip);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Backward of antialias. d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds the
 // silhouette gradient dL/dclip to *d_clip (#V by 4, sized by the caller).

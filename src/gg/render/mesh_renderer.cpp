@@ -30,7 +30,7 @@ const std::vector<double>& MeshRenderer::forward(const Eigen::Ref<const MatX3d>&
     }
   }, 8192);
   if (options.antialias)
-    image_ = antialias(color_, 2, rast_, clip_, F_, *topology_);
+    antialiaser_.forward(color_, 2, rast_, clip_, F_, *topology_, &image_);
   else
     image_ = color_;
   return image_;
@@ -43,7 +43,7 @@ void MeshRenderer::backward(const Eigen::Ref<const MatX3d>& V, const std::vector
     throw InvalidInputError("MeshRenderer::backward: gradient size does not match the image");
   d_clip_.setZero(clip_.rows(), 4);
   if (options_.antialias) {
-    antialias_backward(color_, 2, rast_, clip_, F_, *topology_, d_image, &d_color_, &d_clip_);
+    antialiaser_.backward(color_, 2, clip_, d_image, &d_color_, &d_clip_);
   } else {
     d_color_ = d_image;
   }

@@ -70,6 +70,7 @@ class MeshRenderer {
   MatX3i F_;
   std::shared_ptr<const RasterTopology> topology_;
   Rasterizer rasterizer_;
+  Antialiaser antialiaser_;
   RasterOutput rast_;
   Camera camera_;
   RenderOptions options_;
