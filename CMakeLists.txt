@@ -38,7 +38,8 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
 add_library(gg_warnings INTERFACE)
-target_compile_options(gg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local -Wno-deprecated-declarations)
+target_compile_options(gg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-declarations
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 if(GG_WERROR)
   target_compile_options(gg_warnings INTERFACE -Werror)
 endif()

@@ -10,10 +10,7 @@ function(gg_test_module name)
   add_executable(gg_test_${name} ${srcs})
   target_include_directories(gg_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(gg_test_${name} PRIVATE gg_${name} ${ARGN} GTest::gtest_main gg_warnings)
-  target_compile_definitions(gg_test_${name} PRIVATE
-    GG_CLI_PATH="$<TARGET_FILE:garmentgen>"
-    GG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(gg_test_${name} garmentgen)
+  target_compile_definitions(gg_test_${name} PRIVATE GG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(gg_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 

@@ -37,7 +37,7 @@ void register_deform(CLI::App& app) {
     const TriMesh templ = read_mesh(a->templ);
     const TriMesh guide = read_mesh(a->guide);
     const DeformResult r = deform_to_guide(templ, guide, config);
-    write_deform_outputs(a->out, templ, r, config,
+    write_deform_outputs(a->out, templ, guide, r, config,
                          {{"template_file", a->templ}, {"guide_file", a->guide}});
     info("deform: {}; results in {}", r.stop_reason, a->out);
   });

@@ -9,5 +9,7 @@ namespace gg::cli {
 void register_inspect(CLI::App& app);
 void register_deform(CLI::App& app);
 void register_compare(CLI::App& app);
+void register_shape(CLI::App& app);
+void register_render(CLI::App& app);
 
 }  // namespace gg::cli

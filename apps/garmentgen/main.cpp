@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   gg::cli::register_inspect(app);
   gg::cli::register_deform(app);
   gg::cli::register_compare(app);
+  gg::cli::register_shape(app);
+  gg::cli::register_render(app);
 
   try {
     app.parse(argc, argv);

@@ -14,7 +14,7 @@ namespace gg {
 
 struct DeformConfig {
   int iterations = 1000;
-  double learning_rate = 2e-3;  // Adam step on the Jacobians and the translation
+  double learning_rate = 5e-3;  // Adam step on the Jacobians and the translation
   int mesh_samples = 8000;      // surface samples on the deformed mesh, resampled every iteration
   int guide_samples = 8000;     // surface samples on the guide, resampled every iteration
   std::uint64_t seed = 1;
@@ -23,7 +23,7 @@ struct DeformConfig {
   // (Laplacian of the displacement), triag (edge lengths + small triangles), jac (||J - I||^2),
   // open (opening shape), 2d (multi-view render L1), sil (image silhouette), embed (image embedding).
   std::map<std::string, double> weights = {
-      {"cd", 20.0}, {"cdrev", 20.0}, {"lap", 1.0},  {"triag", 1.0}, {"jac", 0.0},
+      {"cd", 50.0}, {"cdrev", 50.0}, {"lap", 1.0},  {"triag", 1.0}, {"jac", 0.0},
       {"open", 1.0}, {"2d", 2.0},    {"sil", 0.0},  {"embed", 0.0}};
 
   // Schedule: the Chamfer weights stay constant until `cd_decay_start`, then decay linearly to

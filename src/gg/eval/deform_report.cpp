@@ -6,7 +6,9 @@
 #include "gg/core/errors.h"
 #include "gg/eval/inspect.h"
 #include "gg/eval/plot_svg.h"
+#include "gg/io/image_io.h"
 #include "gg/io/obj.h"
+#include "gg/render/pictures.h"
 
 namespace gg {
 
@@ -32,12 +34,44 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   return j;
 }
 
-void write_deform_outputs(const std::filesystem::path& dir, const TriMesh& templ,
-                          const DeformResult& r, const DeformConfig& config,
-                          const nlohmann::json& extra) {
+namespace {
+
+void make_directory(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create directory ({})", dir.string(), ec.message()));
+}
+
+}  // namespace
+
+void write_before_after_renders(const std::filesystem::path& dir, const TriMesh& templ,
+                                const TriMesh& guide, const MatX3d& result, int views, int size) {
+  make_directory(dir);
+  PictureOptions o;
+  o.size = size;
+  std::vector<cv::Mat> images;
+  std::vector<std::string> labels;
+  const std::pair<const char*, std::pair<const MatX3d*, const MatX3i*>> rows[] = {
+      {"template", {&templ.V, &templ.F}}, {"guide", {&guide.V, &guide.F}}, {"result", {&result, &templ.F}}};
+  for (const auto& [name, mesh] : rows) {
+    const std::vector<cv::Mat> turn = render_turntable(*mesh.first, *mesh.second, views, o);
+    for (int k = 0; k < views; ++k) {
+      images.push_back(turn[std::size_t(k)]);
+      labels.push_back(fmt::format("{} {} deg", name, 360 * k / views));
+    }
+  }
+  write_png(make_contact_sheet(images, labels, views), dir / "before_after.png");
+  o.wireframe = true;
+  o.size = 2 * size;
+  const std::vector<cv::Mat> wire = render_turntable(result, templ.F, 2, o);
+  write_png(make_contact_sheet(wire, {"result front (wireframe: min angle)", "result back"}, 2),
+            dir / "result_wireframe.png");
+}
+
+void write_deform_outputs(const std::filesystem::path& dir, const TriMesh& templ,
+                          const TriMesh& guide, const DeformResult& r, const DeformConfig& config,
+                          const nlohmann::json& extra) {
+  make_directory(dir);
   TriMesh out = templ;
   out.V = r.V;
   write_obj(out, dir / "garment.obj");
@@ -62,6 +96,7 @@ void write_deform_outputs(const std::filesystem::path& dir, const TriMesh& templ
   std::vector<PlotSeries> list;
   for (auto& [name, s] : series) list.push_back(std::move(s));
   write_text_file(dir / "loss.svg", plot_series_svg(list, "deformation losses (unweighted terms)"));
+  write_before_after_renders(dir / "renders", templ, guide, r.V);
 }
 
 }  // namespace gg

@@ -17,9 +17,17 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
                              const DeformConfig& config);
 
 // Writes DIR/garment.obj (template's vertices, UVs and faces in its order, new positions),
-// DIR/report.json and DIR/loss.svg; creates DIR if needed. Each file is written atomically.
+// DIR/report.json, DIR/loss.svg and DIR/renders/ (turntable contact sheets of the template, the
+// guide and the result, with and without a quality-coloured wireframe); creates DIR if needed.
+// Each file is written atomically.
 void write_deform_outputs(const std::filesystem::path& dir, const TriMesh& templ,
-                          const DeformResult& r, const DeformConfig& config,
+                          const TriMesh& guide, const DeformResult& r, const DeformConfig& config,
                           const nlohmann::json& extra = {});
+
+// DIR/before_after.png (rows: template, guide, result; `views` turntable views each) and
+// DIR/result_wireframe.png.
+void write_before_after_renders(const std::filesystem::path& dir, const TriMesh& templ,
+                                const TriMesh& guide, const MatX3d& result, int views = 4,
+                                int size = 320);
 
 }  // namespace gg
