@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The demo: built-in example data through the pipeline. A procedural T-shirt template is deformed
-# toward a coarse watertight dress guide, then inspected and compared with the guide.
+# toward a coarse watertight guide of a long flared tunic, then inspected and compared with the guide.
 set -euo pipefail
 cli=$1
 out=$2
 mkdir -p "$out"
 "$cli" shape tshirt --edge-length 0.0188 --out "$out/template.obj"
-"$cli" shape dress-guide --out "$out/guide.obj"
+"$cli" shape tunic-guide --out "$out/guide.obj"
 "$cli" deform --template "$out/template.obj" --guide "$out/guide.obj" --out "$out/deform"
 "$cli" inspect "$out/deform/garment.obj" > "$out/inspect.txt"
 "$cli" compare "$out/deform/garment.obj" "$out/guide.obj" --template "$out/template.obj" \

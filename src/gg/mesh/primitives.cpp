@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gg/core/errors.h"
+#include "gg/mesh/boundary_loops.h"
 
 namespace gg {
 namespace {
@@ -259,6 +260,34 @@ TriMesh make_loft(const std::vector<LoftSection>& sections, int segments, int su
   m.F.resize(Eigen::Index(faces.size()), 3);
   for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(Eigen::Index(f)) = faces[f].transpose();
   return m;
+}
+
+}  // namespace gg
+
+namespace gg {
+
+TriMesh close_openings(const TriMesh& m) {
+  const std::vector<BoundaryLoop> loops = boundary_loops(m.V, m.F);
+  Eigen::Index nv = m.V.rows(), nf = m.F.rows();
+  Eigen::Index extra_f = 0;
+  for (const BoundaryLoop& l : loops) extra_f += Eigen::Index(l.vertices.size());
+  TriMesh out;
+  out.V.resize(nv + Eigen::Index(loops.size()), 3);
+  out.V.topRows(nv) = m.V;
+  out.F.resize(nf + extra_f, 3);
+  out.F.topRows(nf) = m.F;
+  for (const BoundaryLoop& l : loops) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int v : l.vertices) c += m.V.row(v);
+    out.V.row(nv) = c / double(l.vertices.size());
+    const std::size_t n = l.vertices.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      // The loop runs the way its faces traverse the boundary, so the cap runs it backwards.
+      out.F.row(nf++) << l.vertices[(i + 1) % n], l.vertices[i], int(nv);
+    }
+    ++nv;
+  }
+  return out;
 }
 
 }  // namespace gg

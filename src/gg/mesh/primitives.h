@@ -44,3 +44,12 @@ struct LoftSection {
 TriMesh make_loft(const std::vector<LoftSection>& sections, int segments, int subdivisions);
 
 }  // namespace gg
+
+namespace gg {
+
+// Closes every boundary loop of `m` with a fan around a new vertex at the loop's centroid, making
+// an open garment watertight the way a reconstruction's caps do. UVs, normals and groups are
+// dropped (the result is a guide, not a template).
+TriMesh close_openings(const TriMesh& m);
+
+}  // namespace gg
