@@ -39,3 +39,15 @@ TEST(PlotSvg, HasOnePolylinePerSeries) {
   EXPECT_EQ(n, 2u);
   EXPECT_NE(svg.find(">cd<"), std::string::npos);
 }
+
+#include "gg/eval/compare.h"
+
+TEST(MultiviewIou, IdenticalIsOneAndDifferentIsLess) {
+  const gg::TriMesh s = gg::make_icosphere(1.0, 2);
+  EXPECT_NEAR(gg::multiview_silhouette_iou(s.V, s.F, s.V, s.F, 64), 1.0, 1e-12);
+  gg::TriMesh t = s;
+  t.V.col(0) *= 0.5;  // a flattened copy: same after normalisation only from the side
+  const double iou = gg::multiview_silhouette_iou(s.V, s.F, t.V, t.F, 64);
+  EXPECT_LT(iou, 0.9);
+  EXPECT_GT(iou, 0.3);
+}

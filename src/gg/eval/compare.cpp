@@ -13,6 +13,8 @@
 #include "gg/mesh/boundary_loops.h"
 #include "gg/mesh/quality.h"
 #include "gg/mesh/weld.h"
+#include "gg/render/camera.h"
+#include "gg/render/mesh_renderer.h"
 
 namespace gg {
 namespace {
@@ -40,6 +42,30 @@ Eigen::RowVector3d centroid(const MatX3d& V, const std::vector<int>& loop) {
 }
 
 }  // namespace
+
+double multiview_silhouette_iou(const MatX3d& VA, const MatX3i& FA, const MatX3d& VB,
+                                const MatX3i& FB, int size) {
+  const MatX3d A = unit_box_frame(VA).to_frame(VA), B = unit_box_frame(VB).to_frame(VB);
+  RenderOptions ro;
+  ro.antialias = false;
+  double sum = 0.0;
+  int n = 0;
+  for (double elevation : {0.0, 30.0}) {
+    for (int k = 0; k < 12; ++k) {
+      const Camera cam = orbit_camera(30.0 * k, elevation, 4.0, 40.0, size, size);
+      const TargetView a = render_target_view(A, FA, cam, ro), b = render_target_view(B, FB, cam, ro);
+      long inter = 0, uni = 0;
+      for (std::size_t p = 0; p < a.alpha.data.size(); ++p) {
+        const bool ia = a.alpha.data[p] > 0.5, ib = b.alpha.data[p] > 0.5;
+        inter += ia && ib;
+        uni += ia || ib;
+      }
+      sum += uni == 0 ? 1.0 : double(inter) / double(uni);
+      ++n;
+    }
+  }
+  return sum / n;
+}
 
 ChamferDistance chamfer_distance(const MatX3d& VA, const MatX3i& FA, const MatX3d& VB,
                                  const MatX3i& FB, int samples, std::uint64_t seed) {
@@ -80,6 +106,7 @@ nlohmann::json compare_garments(const TriMesh& result, const TriMesh& real,
     const ChamferDistance c = chamfer_distance(Gd.V, Gd.F, T.V, T.F, o.samples, o.seed);
     j["chamfer"]["guide"] = cd_json(c);
     cd_bound = std::min(cd_bound, 4.0 * c.mean);
+    j["guide_multiview_iou"] = multiview_silhouette_iou(R.V, R.F, Gd.V, Gd.F);
   }
 
   // Openings: every opening of the real garment is matched to the result opening whose centroid
@@ -142,6 +169,8 @@ std::string format_compare(const nlohmann::json& r) {
   if (r["chamfer"].contains("guide"))
     s += fmt::format("  guide {:.4f}", r["chamfer"]["guide"]["mean"].get<double>());
   s += "\n";
+  if (r.contains("guide_multiview_iou"))
+    s += fmt::format("silhouette IoU vs guide, 24 views  {:.3f}\n", r["guide_multiview_iou"].get<double>());
   s += fmt::format("openings               real {}  result {}  min area ratio {:.3f}\n",
                    r["real_openings"].get<int>(), r["result_openings"].get<int>(),
                    r["min_opening_ratio"].get<double>());

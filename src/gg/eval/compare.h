@@ -28,8 +28,13 @@ struct ChamferDistance {
 ChamferDistance chamfer_distance(const MatX3d& VA, const MatX3i& FA, const MatX3d& VB,
                                  const MatX3i& FB, int samples, std::uint64_t seed);
 
+// Mean silhouette IoU of two meshes (each normalised to the shared frame) over 24 views: 12
+// azimuths (every 30 degrees) at elevations 0 and 30 degrees, perspective, size x size pixels.
+double multiview_silhouette_iou(const MatX3d& VA, const MatX3i& FA, const MatX3d& VB,
+                                const MatX3i& FB, int size = 256);
+
 // The comparison report. `templ` (the undeformed template) and `guide` are optional references.
-// Keys: iou, chamfer {result, template, guide}, openings [{real_area, result_area, ratio, ...}],
+// Keys: iou, guide_multiview_iou (with a guide), chamfer {result, template, guide}, openings [{real_area, result_area, ratio, ...}],
 // min_opening_ratio, angle_p01_deg, folded_edge_fraction, checks {name: bool}, pass.
 nlohmann::json compare_garments(const TriMesh& result, const TriMesh& real,
                                 const std::optional<TriMesh>& templ,
