@@ -44,14 +44,7 @@ const gg::TriMesh& templ(int which) {
 }
 
 const gg::TriMesh& guide() {
-  static const gg::TriMesh g = gg::make_loft({{0.00, 0.40, 0.28},
-                                              {0.25, 0.36, 0.25},
-                                              {0.50, 0.28, 0.19},
-                                              {0.72, 0.23, 0.155},
-                                              {0.95, 0.26, 0.165},
-                                              {1.12, 0.23, 0.13},
-                                              {1.20, 0.10, 0.07}},
-                                             48, 6);
+  static const gg::TriMesh g = gg::make_dress_guide_mesh();
   return g;
 }
 

@@ -2,7 +2,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/adam.h"
-#include "gg/deform/align.h"
+#include "gg/geometry/align.h"
 #include "gg/mesh/primitives.h"
 
 TEST(Adam, MinimisesQuadratic) {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gg/core/log.h"
-#include "gg/deform/align.h"
+#include "gg/geometry/align.h"
 #include "gg/deform/deform.h"
 #include "gg/eval/compare.h"
 #include "gg/mesh/boundary_loops.h"

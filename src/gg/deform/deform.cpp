@@ -11,7 +11,7 @@
 #include "gg/core/log.h"
 #include "gg/core/rng.h"
 #include "gg/deform/adam.h"
-#include "gg/deform/align.h"
+#include "gg/geometry/align.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/losses/chamfer_loss.h"
 #include "gg/deform/losses/jacobian_identity_loss.h"

@@ -6,7 +6,7 @@
 #include <fmt/core.h>
 
 #include "gg/core/rng.h"
-#include "gg/deform/align.h"
+#include "gg/geometry/align.h"
 #include "gg/eval/silhouette.h"
 #include "gg/geometry/nearest_points.h"
 #include "gg/geometry/sample_surface.h"

@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
+#include "gg/mesh/primitives.h"
 
 namespace gg {
 namespace {
@@ -489,6 +490,38 @@ TriMesh make_tank_top_mesh(const GarmentShapeOptions& o) {
   return build_garment(sleeveless({P2(0.25, 0), armpit}, armpit, P2(0.13, 0.66), P2(0.075, 0.66),
                                   0.13),
                        o, Inflation{0.018, 0.05, 0.15});
+}
+
+// A coarse watertight guide of a sleeveless A-line dress (metres, Y up): the kind of mesh an
+// image-to-3D tool produces, openings closed.
+TriMesh make_dress_guide_mesh() {
+  return make_loft({{0.00, 0.40, 0.28},
+                    {0.25, 0.36, 0.25},
+                    {0.50, 0.28, 0.19},
+                    {0.72, 0.23, 0.155},
+                    {0.95, 0.26, 0.165},
+                    {1.12, 0.23, 0.13},
+                    {1.20, 0.10, 0.07}},
+                   48, 6);
+}
+
+// A coarse watertight guide of a long, flared tunic with short sleeves: a coarse procedural
+// T-shirt stretched below the chest and flared toward the hem, each opening closed by a fan (the
+// caps an image-to-3D tool puts over neck, sleeves and hem).
+TriMesh make_tunic_guide_mesh() {
+  TriMesh m = make_tshirt_mesh({.edge_length = 0.03});
+  const double top = m.V.col(1).maxCoeff(), bottom = m.V.col(1).minCoeff();
+  const double chest = bottom + 0.55 * (top - bottom);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const double y = m.V(v, 1);
+    if (y < chest) {
+      const double u = (chest - y) / (chest - bottom);  // 0 at the chest, 1 at the hem
+      m.V(v, 1) = chest - 1.8 * (chest - y);
+      m.V(v, 0) *= 1.0 + 0.35 * u * u;
+      m.V(v, 2) *= 1.0 + 0.25 * u * u;
+    }
+  }
+  return close_openings(m);
 }
 
 }  // namespace gg

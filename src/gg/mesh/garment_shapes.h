@@ -33,4 +33,11 @@ TriMesh make_dress_mesh(const GarmentShapeOptions& options = {});
 // Tank top, 0.66 m tall, 4 openings: neck, two armholes, hem.
 TriMesh make_tank_top_mesh(const GarmentShapeOptions& options = {});
 
+// Example guides: coarse watertight meshes of the kind an image-to-3D tool produces (openings
+// closed), in metres, Y up. A sleeveless A-line dress lofted through elliptical sections
+// (1.2 m tall), and a long flared tunic with short sleeves (a coarse T-shirt stretched below the
+// chest, flared toward the hem, its openings closed by fans).
+TriMesh make_dress_guide_mesh();
+TriMesh make_tunic_guide_mesh();
+
 }  // namespace gg

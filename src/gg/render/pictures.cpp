@@ -7,22 +7,15 @@
 
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
+#include "gg/geometry/align.h"
 #include "gg/mesh/quality.h"
 #include "gg/render/mesh_renderer.h"
 
 namespace gg {
 
-MatX3d normalize_to_shared_frame(const Eigen::Ref<const MatX3d>& V) {
-  if (V.rows() == 0) throw InvalidInputError("normalize_to_shared_frame: no vertices");
-  const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
-  const double side = (hi - lo).maxCoeff();
-  const double s = side > 0.0 ? 2.0 / side : 1.0;
-  return (V.rowwise() - 0.5 * (lo + hi)) * s;
-}
-
 cv::Mat render_picture(const Eigen::Ref<const MatX3d>& V_in, const Eigen::Ref<const MatX3i>& F,
                        const Camera& camera, const PictureOptions& o) {
-  const MatX3d V = o.normalize ? normalize_to_shared_frame(V_in) : MatX3d(V_in);
+  const MatX3d V = o.normalize ? unit_box_frame(V_in).to_frame(V_in) : MatX3d(V_in);
   MeshRenderer renderer(F);
   RenderOptions ro;
   ro.background = 0.0;          // shade premultiplied by coverage; composited below
@@ -88,7 +81,7 @@ std::vector<cv::Mat> render_turntable(const Eigen::Ref<const MatX3d>& V,
   t.width = t.height = o.size;
   std::vector<cv::Mat> pics;
   PictureOptions po = o;
-  const MatX3d Vn = o.normalize ? normalize_to_shared_frame(V) : MatX3d(V);
+  const MatX3d Vn = o.normalize ? unit_box_frame(V).to_frame(V) : MatX3d(V);
   po.normalize = false;
   for (const Camera& c : turntable_cameras(views, t)) pics.push_back(render_picture(Vn, F, c, po));
   return pics;

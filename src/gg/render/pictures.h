@@ -39,7 +39,5 @@ std::vector<cv::Mat> render_turntable(const Eigen::Ref<const MatX3d>& V,
 cv::Mat make_contact_sheet(const std::vector<cv::Mat>& images,
                            const std::vector<std::string>& labels, int columns = 0);
 
-// Vertices moved into the shared frame: bounding-box centre at 0, longest side 2.
-MatX3d normalize_to_shared_frame(const Eigen::Ref<const MatX3d>& V);
 
 }  // namespace gg

@@ -1,4 +1,4 @@
-#include "gg/deform/align.h"
+#include "gg/geometry/align.h"
 
 #include "gg/core/errors.h"
 
