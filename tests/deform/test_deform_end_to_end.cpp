@@ -115,3 +115,21 @@ TEST(DeformSchedule, ChamferWeightDecaysAfterStart) {
   EXPECT_NEAR(gg::chamfer_schedule(c, 999), 0.25, 1e-12);
   EXPECT_GT(gg::chamfer_schedule(c, 700), gg::chamfer_schedule(c, 800));
 }
+
+TEST(DeformRobustness, NonFiniteStepsRollBackAndStopWithAReason) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 12, 4);
+  gg::DeformConfig c = small_config();
+  c.iterations = 30;
+  c.learning_rate = 1e300;  // the first step overflows every loss
+  c.max_rollbacks = 3;
+  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c);
+  EXPECT_EQ(r.rollbacks, 3);
+  EXPECT_NE(r.stop_reason.find("non-finite"), std::string::npos) << r.stop_reason;
+  ASSERT_TRUE(r.V.allFinite());
+  // The best iterate is the undeformed template (in the guide's frame).
+  const gg::TriMesh target = barrel_target();
+  const gg::MatX3d expected =
+      gg::unit_box_frame(target.V).from_frame(gg::unit_box_frame(tube.V).to_frame(tube.V));
+  EXPECT_LT((r.V - expected).cwiseAbs().maxCoeff(), 1e-9);
+}

@@ -29,6 +29,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kDivergedCoordinate = 1e6;
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -184,6 +186,23 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   Progress progress("deform", cfg.iterations);
   MatX3d V = V0, grad_V(V0.rows(), 3), g;
   result.stop_reason = fmt::format("completed {} iterations", cfg.iterations);
+  // On non-finite positions, losses or gradients: back to the best iterate with a smaller step.
+  // Returns false when the rollbacks are used up (the run stops).
+  auto roll_back = [&](int it) {
+    if (result.rollbacks >= cfg.max_rollbacks) {
+      result.stop_reason = fmt::format("stopped at iteration {}: non-finite values after {} rollbacks",
+                                       it, result.rollbacks);
+      P = best_P;
+      return false;
+    }
+    ++result.rollbacks;
+    P = best_P;
+    adam.reset();
+    adam.set_lr(adam.lr() * cfg.rollback_lr_factor);
+    warn("deform: non-finite values at iteration {}; back to the best iterate, step {:.3g}", it,
+         adam.lr());
+    return true;
+  };
   for (int it = 0; it < cfg.iterations; ++it) {
     IterationLog log;
     log.iteration = it;
@@ -191,6 +210,12 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     const double sched = chamfer_schedule(cfg, it);
     const double w_cd = cfg.weight("cd") * sched, w_cdrev = cfg.weight("cdrev") * sched;
     V = timer.time("solve", [&] { return deformer.solve(P.topRows(3 * nF), P.row(3 * nF)); });
+    // In the shared frame the garment spans about 2 units; far beyond that the run has diverged
+    // even while the numbers are still finite (areas and squared distances would overflow).
+    if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
+      if (!roll_back(it)) break;
+      continue;
+    }
     grad_V.setZero();
     double total = 0.0;
 
@@ -261,17 +286,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     log.total = total;
 
     if (!std::isfinite(total) || !finite(grad_P)) {
-      if (result.rollbacks >= cfg.max_rollbacks) {
-        result.stop_reason = fmt::format(
-            "stopped at iteration {}: non-finite loss after {} rollbacks", it, result.rollbacks);
-        break;
-      }
-      ++result.rollbacks;
-      P = best_P;
-      adam.reset();
-      adam.set_lr(adam.lr() * cfg.rollback_lr_factor);
-      warn("deform: non-finite loss at iteration {}; back to the best iterate, step {:.3g}", it,
-           adam.lr());
+      if (!roll_back(it)) break;
       continue;
     }
     if (total < best_total) {
@@ -284,7 +299,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     progress.update(it + 1, format_status(log));
   }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
-  if (!V.allFinite()) {
+  if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
     V = deformer.solve(best_P.topRows(3 * nF), best_P.row(3 * nF));
     result.stop_reason += "; final iterate was not finite, best iterate returned";
   }
