@@ -1,0 +1,144 @@
+#include "gg/core/process.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+#include <fmt/core.h>
+
+#include "gg/core/errors.h"
+
+namespace gg {
+
+std::vector<std::string> split_command(const std::string& command) {
+  std::vector<std::string> words;
+  std::string cur;
+  bool in_word = false;
+  char quote = 0;
+  for (std::size_t i = 0; i < command.size(); ++i) {
+    const char c = command[i];
+    if (quote) {
+      if (c == quote) quote = 0;
+      else if (c == '\\' && quote == '"' && i + 1 < command.size()) cur += command[++i];
+      else cur += c;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+      in_word = true;
+    } else if (c == '\\' && i + 1 < command.size()) {
+      cur += command[++i];
+      in_word = true;
+    } else if (c == ' ' || c == '\t' || c == '\n') {
+      if (in_word) words.push_back(cur), cur.clear(), in_word = false;
+    } else {
+      cur += c;
+      in_word = true;
+    }
+  }
+  if (quote) throw InvalidInputError(fmt::format("command '{}': unterminated quote", command));
+  if (in_word) words.push_back(cur);
+  if (words.empty()) throw InvalidInputError("empty command");
+  return words;
+}
+
+std::vector<std::string> substitute_placeholders(std::vector<std::string> argv,
+                                                 const std::map<std::string, std::string>& values) {
+  for (std::string& w : argv) {
+    for (const auto& [key, value] : values) {
+      const std::string token = "{" + key + "}";
+      for (std::size_t pos = 0; (pos = w.find(token, pos)) != std::string::npos; pos += value.size()) {
+        w.replace(pos, token.size(), value);
+      }
+    }
+  }
+  return argv;
+}
+
+ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s) {
+  if (argv.empty()) throw InvalidInputError("empty command");
+  int err_pipe[2];
+  if (pipe2(err_pipe, O_CLOEXEC) != 0) throw IoError("cannot create a pipe for the child process");
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(err_pipe[0]);
+    close(err_pipe[1]);
+    throw IoError(fmt::format("{}: cannot start ({})", argv[0], std::strerror(errno)));
+  }
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_RDWR);
+    dup2(devnull, STDIN_FILENO);
+    dup2(devnull, STDOUT_FILENO);
+    dup2(err_pipe[1], STDERR_FILENO);
+    setpgid(0, 0);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    const std::string msg = fmt::format("cannot run '{}': {}\n", argv[0], std::strerror(errno));
+    (void)!write(STDERR_FILENO, msg.data(), msg.size());
+    _exit(127);
+  }
+  close(err_pipe[1]);
+  ProcessResult r;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  char buf[4096];
+  for (;;) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      r.timed_out = true;
+      kill(-pid, SIGKILL);
+      kill(pid, SIGKILL);
+      break;
+    }
+    pollfd p{err_pipe[0], POLLIN, 0};
+    const int n = poll(&p, 1, int(std::min(left, 0.2) * 1000) + 1);
+    if (n > 0) {
+      const ssize_t got = read(err_pipe[0], buf, sizeof buf);
+      if (got <= 0) break;  // EOF: the child closed stderr (usually it exited)
+      r.stderr_text.append(buf, std::size_t(got));
+      if (r.stderr_text.size() > 65536) r.stderr_text.erase(0, r.stderr_text.size() - 65536);
+    }
+  }
+  close(err_pipe[0]);
+  int status = 0;
+  if (!r.timed_out) {
+    // stderr is closed; wait for the exit, still honouring the time-out.
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        r.timed_out = true;
+        kill(-pid, SIGKILL);
+        kill(pid, SIGKILL);
+        break;
+      }
+      usleep(2000);
+    }
+  }
+  if (r.timed_out) waitpid(pid, &status, 0);
+  r.exit_code = (!r.timed_out && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
+                         const std::string& what) {
+  const ProcessResult r = run_process(argv, timeout_s);
+  if (r.timed_out) {
+    throw InvalidInputError(fmt::format("{}: '{}' timed out after {} s", what, argv[0], timeout_s));
+  }
+  if (r.exit_code != 0) {
+    std::string last = r.stderr_text;
+    while (!last.empty() && (last.back() == '\n' || last.back() == '\r')) last.pop_back();
+    const auto nl = last.rfind('\n');
+    if (nl != std::string::npos) last = last.substr(nl + 1);
+    throw InvalidInputError(fmt::format("{}: '{}' failed (exit {}){}{}", what, argv[0], r.exit_code,
+                                        last.empty() ? "" : ": ", last));
+  }
+}
+
+}  // namespace gg
