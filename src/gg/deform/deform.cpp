@@ -22,6 +22,7 @@
 #include "gg/mesh/boundary_loops.h"
 #include "gg/mesh/topology.h"
 #include "gg/mesh/weld.h"
+#include "gg/render/image_camera.h"
 #include "gg/render/render_loss_2d.h"
 
 namespace gg {
@@ -106,7 +107,8 @@ double chamfer_schedule(const DeformConfig& c, int i) {
   return 1.0 + (c.cd_decay_final - 1.0) * std::clamp(u, 0.0, 1.0);
 }
 
-DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg) {
+DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
+                             const ImageFit& image) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;
@@ -172,6 +174,27 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
       const std::vector<Camera> cams = RenderLoss2D(guide.F, bank_opts).sample_views(cam_rng);
       for (const Camera& cam : cams) bank.push_back(render_target_view(G, guide.F, cam, ropts.render));
     });
+  }
+
+  // Silhouette against the input mask, in the image's camera expressed in the normalised frame:
+  // x_guide = x_frame / scale + centre, so pixel = A (x_guide, y_guide, 1) = A' (x_frame, y_frame, 1).
+  const bool use_sil = cfg.weight("sil") > 0.0 && !image.empty();
+  Camera sil_camera;
+  RenderImage sil_mask;
+  if (use_sil) {
+    Eigen::Matrix3d to_guide = Eigen::Matrix3d::Identity();
+    to_guide(0, 0) = to_guide(1, 1) = 1.0 / gframe.scale;
+    to_guide(0, 2) = gframe.centre.x();
+    to_guide(1, 2) = gframe.centre.y();
+    const PixelFromXy A = image.pixel_from_xy * to_guide;
+    sil_camera = image_camera(A, image.mask.cols, image.mask.rows);
+    sil_mask.width = image.mask.cols;
+    sil_mask.height = image.mask.rows;
+    sil_mask.channels = 1;
+    sil_mask.data.resize(std::size_t(image.mask.total()));
+    for (int y = 0; y < image.mask.rows; ++y)
+      for (int x = 0; x < image.mask.cols; ++x)
+        sil_mask.data[std::size_t(y) * image.mask.cols + x] = image.mask.at<unsigned char>(y, x) > 127 ? 1.0 : 0.0;
   }
 
   // --- optimisation ------------------------------------------------------------------------
@@ -267,6 +290,15 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
         log.terms["2d"] = e;
         total += cfg.weight("2d") * e;
         grad_V += cfg.weight("2d") * g;
+      });
+    }
+
+    if (use_sil) {
+      timer.time("sil", [&] {
+        const double e = render_loss.silhouette_loss(V, sil_camera, sil_mask, &g);
+        log.terms["sil"] = e;
+        total += cfg.weight("sil") * e;
+        grad_V += cfg.weight("sil") * g;
       });
     }
 

@@ -12,6 +12,9 @@
 
 #include "gg/deform/deform_config.h"
 #include "gg/mesh/tri_mesh.h"
+#include "gg/render/image_camera.h"
+
+#include <opencv2/core.hpp>
 
 namespace gg {
 
@@ -39,10 +42,21 @@ struct DeformResult {
   nlohmann::json timings;    // seconds per phase and per loss term
 };
 
+// The input image for the silhouette term (`sil`): the garment mask (8-bit, > 127 inside, usually
+// downscaled) and the map from the GUIDE's frame (x, y, 1) to that mask's pixels.
+struct ImageFit {
+  cv::Mat mask;
+  PixelFromXy pixel_from_xy = PixelFromXy::Zero();
+  bool empty() const { return mask.empty(); }
+};
+
 // Deforms `templ` toward `guide` (both in any frame: each is normalised to the shared frame, and
 // the result is mapped back to the guide's). Shows progress unless --quiet. Throws
 // InvalidInputError on unusable meshes and SolverError when the Poisson system cannot be factored.
-DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config);
+// With a non-empty `image` and a positive `sil` weight the deformed mesh is also rendered in the
+// image's orthographic camera and compared with the mask (L1 on antialiased alpha).
+DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
+                             const ImageFit& image = {});
 
 // The deformation schedule's Chamfer weight multiplier at iteration i (1 until cd_decay_start,
 // then linear to cd_decay_final at the last iteration).
