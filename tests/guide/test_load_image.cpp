@@ -180,4 +180,18 @@ TEST(LoadImage, HugeHeaderIsRefusedBeforeDecoding) {
   EXPECT_GT(read_all(dir / "huge.png").size(), 40u);
 }
 
+TEST(LoadImage, HugeJpegHeaderIsRefused) {
+  TempDir dir;
+  std::vector<unsigned char> jpg;
+  cv::imencode(".jpg", cv::Mat(20, 20, CV_8UC3, cv::Scalar(1, 2, 3)), jpg);
+  std::string bytes(jpg.begin(), jpg.end());
+  const size_t sof = bytes.find("\xFF\xC0");
+  ASSERT_NE(sof, std::string::npos);
+  bytes.replace(sof + 5, 4, std::string("\xEA\x60\xEA\x60", 4));  // 60000 x 60000
+  write_bytes(dir / "huge.jpg", bytes);
+  const auto msg =
+      expect_throw<gg::InvalidInputError>([&] { load_garment_image(dir / "huge.jpg"); });
+  EXPECT_NE(msg.find("60000x60000"), std::string::npos) << msg;
+}
+
 }  // namespace

@@ -70,6 +70,15 @@ TEST(Segment, KeyingOnWhiteMatchesTheShape) {
   EXPECT_GE(iou, 0.95) << iou;
 }
 
+TEST(Segment, IsDeterministic) {
+  const auto img = picture(shirt_photo({300, 360}, {235, 240, 240}, {90, 160, 60}));
+  const auto a = segment_garment(img);
+  cv::theRNG().state = 12345;  // what ran before must not matter
+  const auto b = segment_garment(img);
+  EXPECT_EQ(a.method, "keying+grabcut");
+  EXPECT_EQ(cv::countNonZero(a.mask ^ b.mask), 0);
+}
+
 TEST(Segment, KeyingOnGrayWithNoiseMatchesTheShape) {
   const cv::Size size(480, 400);
   const auto img = picture(shirt_photo(size, {128, 128, 128}, {180, 90, 30}, 6.0));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <fmt/core.h>
@@ -163,15 +164,34 @@ cv::Mat refine_grabcut(const cv::Mat& small_bgr, const cv::Mat& keyed) {
   gc.setTo(cv::GC_PR_BGD, dilated);
   gc.setTo(cv::GC_PR_FGD, keyed);
   gc.setTo(cv::GC_FGD, eroded);
-  if (cv::countNonZero(dilated == 0) == 0) {
-    // No definite background left: let the border ring be background.
-    gc.row(0).setTo(cv::GC_BGD);
-    gc.row(gc.rows - 1).setTo(cv::GC_BGD);
-    gc.col(0).setTo(cv::GC_BGD);
-    gc.col(gc.cols - 1).setTo(cv::GC_BGD);
+  // Only the neighbourhood of the garment matters; far background adds cost, not information.
+  const cv::Rect full(0, 0, keyed.cols, keyed.rows);
+  cv::Rect roi = cv::boundingRect(dilated);
+  roi = cv::Rect(roi.x - band, roi.y - band, roi.width + 2 * band, roi.height + 2 * band) & full;
+  cv::Mat gc_roi = gc(roi);
+  if (cv::countNonZero(gc_roi == cv::GC_BGD) == 0) {
+    // No definite background left: let the ring along the window's edge be background.
+    gc_roi.row(0).setTo(cv::GC_BGD);
+    gc_roi.row(gc_roi.rows - 1).setTo(cv::GC_BGD);
+    gc_roi.col(0).setTo(cv::GC_BGD);
+    gc_roi.col(gc_roi.cols - 1).setTo(cv::GC_BGD);
   }
+  cv::Mat roi_mask = gc_roi.clone();
   cv::Mat bgd_model, fgd_model;
-  cv::grabCut(small_bgr, gc, cv::Rect(), bgd_model, fgd_model, 4, cv::GC_INIT_WITH_MASK);
+  // GrabCut seeds its colour models with k-means on OpenCV's thread-local RNG: fix the seed so
+  // the result does not depend on what ran before, and restore the caller's state afterwards.
+  cv::RNG& rng = cv::theRNG();
+  const uint64_t saved_state = rng.state;
+  rng.state = 0x9e3779b97f4a7c15ULL;
+  try {
+    cv::grabCut(small_bgr(roi), roi_mask, cv::Rect(), bgd_model, fgd_model, 4,
+                cv::GC_INIT_WITH_MASK);
+  } catch (...) {
+    rng.state = saved_state;
+    throw;
+  }
+  rng.state = saved_state;
+  roi_mask.copyTo(gc_roi);
   cv::Mat fg = (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD);
   return clean_mask(fg);
 }
