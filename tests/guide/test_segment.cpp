@@ -67,6 +67,7 @@ TEST(Segment, KeyingOnWhiteMatchesTheShape) {
   EXPECT_EQ(r.method, "keying+grabcut");
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   const double iou = mask_iou(r.mask, reference_mask(tshirt_polygon(640, 800), size));
+  RecordProperty("iou", std::to_string(iou));
   EXPECT_GE(iou, 0.95) << iou;
 }
 
@@ -85,6 +86,7 @@ TEST(Segment, KeyingOnGrayWithNoiseMatchesTheShape) {
   const auto r = segment_garment(img);
   expect_binary(r.mask, size);
   const double iou = mask_iou(r.mask, reference_mask(tshirt_polygon(480, 400), size));
+  RecordProperty("iou", std::to_string(iou));
   EXPECT_GE(iou, 0.95) << iou;
 
   SegmentOptions plain;
@@ -92,6 +94,7 @@ TEST(Segment, KeyingOnGrayWithNoiseMatchesTheShape) {
   const auto k = segment_garment(img, plain);
   EXPECT_EQ(k.method, "keying");
   const double iou_k = mask_iou(k.mask, reference_mask(tshirt_polygon(480, 400), size));
+  RecordProperty("iou_k", std::to_string(iou_k));
   EXPECT_GE(iou_k, 0.95) << iou_k;
 }
 
@@ -106,6 +109,7 @@ TEST(Segment, BackgroundColouredRegionInsideTheGarmentStays) {
   const auto r = segment_garment(picture(photo_noise(img, 2.0, 85)));
   EXPECT_EQ(cv::countNonZero(r.mask(logo)), logo.area());
   const double iou = mask_iou(r.mask, reference_mask(poly, size));
+  RecordProperty("iou", std::to_string(iou));
   EXPECT_GE(iou, 0.95) << iou;
 }
 
@@ -167,6 +171,7 @@ TEST(Segment, SketchOutlineIsFilled) {
     EXPECT_EQ(r.method, "sketch");
     expect_binary(r.mask, size);
     const double iou = mask_iou(r.mask, reference_mask(tshirt_polygon(640, 720), size));
+    RecordProperty("iou", std::to_string(iou));
     EXPECT_GE(iou, 0.9) << "gap " << gap << ": " << iou;
   }
 }
