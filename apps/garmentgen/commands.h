@@ -11,5 +11,9 @@ void register_deform(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_shape(CLI::App& app);
 void register_render(CLI::App& app);
+void register_generate(CLI::App& app);
+void register_inflate(CLI::App& app);
+void register_texture(CLI::App& app);
+void register_paint(CLI::App& app);
 
 }  // namespace gg::cli

@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   gg::cli::register_compare(app);
   gg::cli::register_shape(app);
   gg::cli::register_render(app);
+  gg::cli::register_generate(app);
+  gg::cli::register_inflate(app);
+  gg::cli::register_texture(app);
+  gg::cli::register_paint(app);
 
   try {
     app.parse(argc, argv);

@@ -103,7 +103,7 @@ nlohmann::json to_json(const DeformConfig& c) {
   return j;
 }
 
-DeformConfig load_deform_config(const std::filesystem::path& path) {
+DeformConfig load_deform_config(const std::filesystem::path& path, DeformConfig base) {
   const std::string text = read_text_file(path);
   nlohmann::json j;
   try {
@@ -111,7 +111,7 @@ DeformConfig load_deform_config(const std::filesystem::path& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InvalidInputError(fmt::format("{}: not valid JSON ({})", path.string(), e.what()));
   }
-  return deform_config_from_json(j, path.string());
+  return deform_config_from_json(j, path.string(), std::move(base));
 }
 
 void set_weight(DeformConfig& c, const std::string& assignment) {

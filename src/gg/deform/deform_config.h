@@ -54,7 +54,8 @@ const std::vector<std::string>& deform_weight_names();
 DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string& source,
                                      DeformConfig base = {});
 nlohmann::json to_json(const DeformConfig& c);
-DeformConfig load_deform_config(const std::filesystem::path& path);
+// Reads a JSON config file; keys it does not set keep their values from `base`.
+DeformConfig load_deform_config(const std::filesystem::path& path, DeformConfig base = {});
 
 // Parses "name=value" and sets the weight; throws InvalidInputError on a bad name or value.
 void set_weight(DeformConfig& c, const std::string& assignment);

@@ -32,6 +32,23 @@ cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindo
   return mask;
 }
 
+cv::Mat silhouette_in_image(const MatX3d& V, const MatX3i& F, const Eigen::Matrix<double, 2, 3>& A,
+                            int width, int height) {
+  cv::Mat mask = cv::Mat::zeros(height, width, CV_8U);
+  constexpr int kShift = 4;
+  const double s = 1 << kShift;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    cv::Point pts[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p = A * Eigen::Vector3d(V(F(f, k), 0), V(F(f, k), 1), 1.0);
+      // Pixel centres are at +0.5: fillConvexPoly's integer grid is the pixel centres.
+      pts[k] = cv::Point(int(std::lround((p.x() - 0.5) * s)), int(std::lround((p.y() - 0.5) * s)));
+    }
+    cv::fillConvexPoly(mask, pts, 3, cv::Scalar(255), cv::LINE_8, kShift);
+  }
+  return mask;
+}
+
 double mask_iou(const cv::Mat& a, const cv::Mat& b) {
   CV_Assert(a.size() == b.size());
   const int inter = cv::countNonZero(a & b);

@@ -20,6 +20,12 @@ SilhouetteWindow window_around(const MatX3d& A, const MatX3d& B, int size);
 // 8-bit mask (255 inside) of the mesh's front orthographic silhouette.
 cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindow& w);
 
+// 8-bit mask (width × height) of the mesh drawn into an image through pixel_from_xy: vertex
+// (x, y, z) lands at pixel A · (x, y, 1) (origin top-left, y down). This is how a generated
+// garment is checked against the photo's garment.
+cv::Mat silhouette_in_image(const MatX3d& V, const MatX3i& F, const Eigen::Matrix<double, 2, 3>& A,
+                            int width, int height);
+
 // Intersection over union of two same-sized masks (non-zero = inside); 1 when both are empty.
 double mask_iou(const cv::Mat& a, const cv::Mat& b);
 

@@ -1,0 +1,41 @@
+// `garmentgen generate`: the user's main job. Image -> mask -> guide mesh -> aligned template ->
+// deformation (3D, 2D and silhouette losses) -> export, with every result in the image's frame.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "gg/deform/deform_config.h"
+
+namespace gg {
+
+struct GenerateOptions {
+  std::filesystem::path image;
+  std::filesystem::path mask;   // optional user mask
+  bool sketch = false;          // the image is a line drawing
+  std::string template_spec = "auto";  // a built-in name, a mesh file, or "auto"
+  std::filesystem::path guide;  // optional user guide mesh
+  std::string guide_cmd;        // optional external guide program, with {image} {mask} {out}
+  double guide_timeout_s = 600.0;
+  double guide_thickness = 0.0;  // guide depth / width; 0 = the template's ratio
+  int silhouette_side = 256;     // longest side of the mask used by the silhouette loss
+  // Texture: atlas size (0 = no texture), optional back photo and external painter program
+  // ({render} {mask} {depth} {out} {prompt}).
+  int texture_size = 1024;
+  std::filesystem::path back_image;
+  std::string painter_cmd;
+  std::string prompt = "a garment";
+  DeformConfig deform = default_generate_config();
+  std::filesystem::path out;
+
+  static DeformConfig default_generate_config();
+};
+
+// Runs the whole pipeline and writes DIR (see the README). Everything is written into a
+// temporary directory beside DIR first and moved into place at the end, so a failed run leaves
+// no partial output. Returns the report that was written to DIR/report.json.
+nlohmann::json generate_garment(const GenerateOptions& options);
+
+}  // namespace gg

@@ -1,0 +1,28 @@
+// The built-in template library (procedural sewing-panel garments) and automatic template
+// selection: each template's front silhouette, in the shared frame, against the garment mask.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg {
+
+// Names of the built-in templates: tshirt, tank-top, dress, skirt, trousers.
+const std::vector<std::string>& builtin_template_names();
+
+// The built-in template `name` (about 5K faces). Throws InvalidInputError for an unknown name.
+TriMesh builtin_template(const std::string& name);
+
+// IoU between a mesh's front silhouette and a mask, each stretched so that its bounding box fills
+// the same square (x and y scaled separately: shape, not proportions, decides).
+double front_silhouette_match(const TriMesh& mesh, const cv::Mat& mask, int size = 128);
+
+// Every built-in template ranked by front_silhouette_match, best first.
+std::vector<std::pair<std::string, double>> rank_builtin_templates(const cv::Mat& mask);
+
+}  // namespace gg

@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_runner.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gg_cli_gen_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const char* kFast = " --iterations 40 --texture-size 128 --config ";
+
+void write_fast_config(const fs::path& p) {
+  std::ofstream(p) << R"({"mesh_samples": 1000, "guide_samples": 1000, "views": 1, "view_size": 64})";
+}
+
+}  // namespace
+
+TEST(CliGenerate, GuideCommandRunsARealProgramWithoutAShell) {
+  const fs::path d = temp_dir("cmd");
+  write_fast_config(d / "fast.json");
+  ASSERT_EQ(run_cli("example-image tshirt --height 256 --out " + (d / "photo.png").string()).code, 0);
+  // The external guide program is garmentgen's own inflate command.
+  const std::string guide_cmd = std::string("--guide-cmd \"") + GG_CLI_PATH +
+                                " inflate --quiet --image {image} --mask {mask} --out {out}\"";
+  const CliResult r = run_cli("generate --quiet --image " + (d / "photo.png").string() +
+                              " --template tshirt " + guide_cmd + kFast +
+                              (d / "fast.json").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_NE(report["guide"].get<std::string>().find("command"), std::string::npos);
+  EXPECT_EQ(report["image_camera"]["pixel_from_xy"].size(), 2u);
+  EXPECT_EQ(report["output"]["boundary_loops"]["count"].get<int>(), 4);
+  fs::remove_all(d);
+}
+
+TEST(CliGenerate, FailingGuideProgramIsOneLineAndLeavesNoOutput) {
+  const fs::path d = temp_dir("fail");
+  ASSERT_EQ(run_cli("example-image dress --height 200 --out " + (d / "photo.png").string()).code, 0);
+  const CliResult r = run_cli("generate --image " + (d / "photo.png").string() +
+                              " --guide-cmd \"sh -c 'echo model missing >&2; exit 5'\" --out " +
+                              (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("failed (exit 5): model missing"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(d)) (void)e, ++entries;
+  EXPECT_EQ(entries, 1) << "no staging directory left behind";
+  fs::remove_all(d);
+}
+
+TEST(CliGenerate, ImagesThatAreNotGarmentsAreRefused) {
+  const fs::path d = temp_dir("bad");
+  std::ofstream(d / "text.png") << "this is not an image";
+  const CliResult r = run_cli("generate --image " + (d / "text.png").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("text.png"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}

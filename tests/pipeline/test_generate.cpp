@@ -1,0 +1,117 @@
+// End to end: a garment picture drawn by code -> generate -> a garment that covers the picture's
+// garment when placed with pixel_from_xy, with the template's openings and layout.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "gg/core/atomic_file.h"
+#include "gg/core/errors.h"
+#include "gg/core/log.h"
+#include "gg/eval/silhouette.h"
+#include "gg/io/image_io.h"
+#include "gg/io/mesh_io.h"
+#include "gg/mesh/boundary_loops.h"
+#include "gg/mesh/quality.h"
+#include "gg/pipeline/example_image.h"
+#include "gg/pipeline/generate.h"
+#include "gg/pipeline/template_library.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gg_generate_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+cv::Mat drawn_mask(const cv::Mat& photo) {
+  // The example photo's background is (246, 246, 246); the white print is inside the garment.
+  cv::Mat gray, mask;
+  cv::cvtColor(photo, gray, cv::COLOR_BGR2GRAY);
+  mask = gray < 240;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  mask.setTo(0);
+  cv::drawContours(mask, contours, -1, cv::Scalar(255), cv::FILLED);
+  return mask;
+}
+
+}  // namespace
+
+TEST(Generate, PhotoToGarmentInTheImageFrame) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const fs::path d = temp_dir("photo");
+  const cv::Mat photo = gg::make_example_photo("tshirt", 400);
+  gg::write_png(photo, d / "photo.png");
+  gg::GenerateOptions o;
+  o.image = d / "photo.png";
+  o.template_spec = "tshirt";
+  o.out = d / "out";
+  o.deform.iterations = 150;
+  o.deform.cd_decay_start = 100;
+  o.deform.mesh_samples = o.deform.guide_samples = 3000;
+  o.deform.views = 2;
+  o.deform.view_size = 128;
+  o.silhouette_side = 160;
+  o.texture_size = 256;
+  const nlohmann::json report = gg::generate_garment(o);
+  for (const char* f : {"garment.obj", "garment.glb", "mask.png", "guide.obj", "report.json",
+                        "report.html", "loss.svg", "renders/before_after.png", "texture.png",
+                        "garment.mtl", "renders/textured.png"}) {
+    EXPECT_TRUE(fs::exists(o.out / f)) << f;
+  }
+  // Nothing but the output directory is left beside it.
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(d)) (void)e, ++entries;
+  EXPECT_EQ(entries, 2);
+
+  const gg::TriMesh templ = gg::builtin_template("tshirt");
+  const gg::TriMesh result = gg::read_mesh(o.out / "garment.obj");
+  ASSERT_EQ(result.num_vertices(), templ.num_vertices());
+  ASSERT_EQ(result.F, templ.F);
+  ASSERT_EQ(result.FUV, templ.FUV);
+
+  Eigen::Matrix<double, 2, 3> A;
+  const auto& m = report["image_camera"]["pixel_from_xy"];
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c) A(r, c) = m[r][c].get<double>();
+  const cv::Mat placed = gg::silhouette_in_image(result.V, result.F, A, photo.cols, photo.rows);
+  const double iou = gg::mask_iou(placed, drawn_mask(photo));
+  EXPECT_GT(iou, 0.8) << "front IoU of the placed result with the drawn garment";
+  EXPECT_EQ(gg::boundary_loops(result.V, result.F).size(), 4u);
+  EXPECT_GT(gg::analyze_quality(result.V, result.F).min_angle.p01, 15.0);
+  EXPECT_TRUE(report.contains("texture"));
+  EXPECT_EQ(result.texture_path.filename(), "texture.png");
+  fs::remove_all(d);
+}
+
+TEST(Generate, BadImageLeavesNoOutput) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const fs::path d = temp_dir("blank");
+  gg::write_png(cv::Mat(200, 160, CV_8UC3, cv::Scalar(250, 250, 250)), d / "blank.png");
+  gg::GenerateOptions o;
+  o.image = d / "blank.png";
+  o.out = d / "out";
+  EXPECT_THROW(gg::generate_garment(o), gg::InvalidInputError);
+  EXPECT_FALSE(fs::exists(o.out));
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(d)) (void)e, ++entries;
+  EXPECT_EQ(entries, 1);
+  fs::remove_all(d);
+}
+
+TEST(TemplateLibrary, AutoSelectionPrefersTheMatchingKind) {
+  const cv::Mat tee = drawn_mask(gg::make_example_photo("tshirt", 300));
+  EXPECT_EQ(gg::rank_builtin_templates(tee).front().first, "tshirt");
+  const cv::Mat dress = drawn_mask(gg::make_example_photo("dress", 300));
+  const auto ranking = gg::rank_builtin_templates(dress);
+  EXPECT_TRUE(ranking.front().first == "dress" || ranking.front().first == "tank-top")
+      << ranking.front().first;
+  EXPECT_THROW(gg::builtin_template("cape"), gg::InvalidInputError);
+}
