@@ -19,6 +19,10 @@ TEST(Process, SubstitutesPlaceholdersPerArgument) {
                                              {{"image", "a b.png"}, {"out", "o.obj"}});
   EXPECT_EQ(w[1], "--in=a b.png");
   EXPECT_EQ(w[2], "o.obj");
+  // Values are never re-interpreted: no shell, and braces inside a value are not placeholders.
+  const auto v = gg::substitute_placeholders({"p", "{out}"}, {{"out", "o $(rm -rf x) {image}.png"}});
+  EXPECT_EQ(v[1], "o $(rm -rf x) {image}.png");
+  EXPECT_THROW(gg::substitute_placeholders({"p", "{nope}"}, {{"out", "o"}}), gg::InvalidInputError);
 }
 
 TEST(Process, ReportsExitCodesStderrAndTimeouts) {

@@ -87,6 +87,8 @@ TEST(Generate, PhotoToGarmentInTheImageFrame) {
   EXPECT_EQ(gg::boundary_loops(result.V, result.F).size(), 4u);
   EXPECT_GT(gg::analyze_quality(result.V, result.F).min_angle.p01, 15.0);
   EXPECT_TRUE(report.contains("texture"));
+  EXPECT_NEAR(report["fit"]["silhouette_iou"].get<double>(), iou, 0.05);
+  EXPECT_LT(report["fit"]["texture_mae"].get<double>(), 0.15);
   EXPECT_EQ(result.texture_path.filename(), "texture.png");
   fs::remove_all(d);
 }

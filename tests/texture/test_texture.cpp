@@ -11,7 +11,6 @@
 #include "gg/texture/estimate_texture.h"
 #include "gg/texture/fill_atlas.h"
 #include "gg/texture/painter.h"
-#include "gg/texture/run_program.h"
 #include "gg/texture/texel_geometry.h"
 #include "gg/texture/textured_render.h"
 
@@ -268,31 +267,6 @@ TEST(Painter, ClassicalFillsTheHoleFromPaintedPixels) {
       }
 }
 
-TEST(RunProgram, ArgvExitCodesTimeoutsAndStderr) {
-  const ProgramResult ok = run_program({"/bin/true"}, 10);
-  EXPECT_EQ(ok.exit_code, 0);
-  const ProgramResult fail = run_program({"/bin/sh", "-c", "echo broken >&2; exit 3"}, 10);
-  EXPECT_EQ(fail.exit_code, 3);
-  EXPECT_NE(fail.stderr_text.find("broken"), std::string::npos);
-  const ProgramResult slow = run_program({"/bin/sleep", "5"}, 0.2);
-  EXPECT_TRUE(slow.timed_out);
-  EXPECT_THROW(run_program({"/nonexistent/program"}, 1), IoError);
-  EXPECT_THROW(run_program({}, 1), InvalidInputError);
-}
-
-TEST(RunProgram, ExpandCommandIsWordwiseWithoutShell) {
-  const auto w = expand_command("prog -a '{render} x' \"b;c\" --out={out}",
-                                {{"render", "r.png"}, {"out", "o $(rm).png"}});
-  ASSERT_EQ(w.size(), 5u);
-  EXPECT_EQ(w[0], "prog");
-  EXPECT_EQ(w[2], "r.png x");
-  EXPECT_EQ(w[3], "b;c");
-  EXPECT_EQ(w[4], "--out=o $(rm).png");
-  EXPECT_THROW(expand_command("prog {nope}", {}), InvalidInputError);
-  EXPECT_THROW(expand_command("prog 'open", {}), InvalidInputError);
-  EXPECT_THROW(expand_command("   ", {}), InvalidInputError);
-}
-
 TEST(CommandPainter, RunsARealProgramAndReportsFailures) {
   const auto dir = std::filesystem::temp_directory_path() / "gg_test_texture_painter";
   std::filesystem::remove_all(dir);
@@ -309,11 +283,11 @@ TEST(CommandPainter, RunsARealProgramAndReportsFailures) {
   try {
     bad.paint(req);
     FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("exit status 2: no model"), std::string::npos) << e.what();
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("failed (exit 2): no model"), std::string::npos) << e.what();
   }
   CommandPainter silent("/bin/true {out}", dir, 10);
-  EXPECT_THROW(silent.paint(req), Error);
+  EXPECT_THROW(silent.paint(req), InvalidInputError);
   EXPECT_THROW(CommandPainter("/bin/cp {render} {oops}", dir), InvalidInputError);
   // The whole stage with the external painter in the loop.
   const TriMesh sphere = make_sphere(0.8, 16, 8);

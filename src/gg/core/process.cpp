@@ -48,13 +48,32 @@ std::vector<std::string> split_command(const std::string& command) {
 
 std::vector<std::string> substitute_placeholders(std::vector<std::string> argv,
                                                  const std::map<std::string, std::string>& values) {
+  // One left-to-right pass per word: inserted values are never scanned again, so a value that
+  // contains braces is not mistaken for a placeholder.
   for (std::string& w : argv) {
-    for (const auto& [key, value] : values) {
-      const std::string token = "{" + key + "}";
-      for (std::size_t pos = 0; (pos = w.find(token, pos)) != std::string::npos; pos += value.size()) {
-        w.replace(pos, token.size(), value);
+    std::string out;
+    for (std::size_t i = 0; i < w.size();) {
+      const std::size_t close = w[i] == '{' ? w.find('}', i) : std::string::npos;
+      if (close == std::string::npos) {
+        out += w[i++];
+        continue;
       }
+      const std::string name = w.substr(i + 1, close - i - 1);
+      const auto it = values.find(name);
+      if (it != values.end()) {
+        out += it->second;
+      } else if (!name.empty() &&
+                 name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos) {
+        std::string known;
+        for (const auto& [k, v] : values) known += (known.empty() ? "{" : ", {") + k + "}";
+        throw InvalidInputError(
+            fmt::format("command: unknown placeholder '{{{}}}' (known: {})", name, known));
+      } else {
+        out += w.substr(i, close - i + 1);
+      }
+      i = close + 1;
     }
+    w = std::move(out);
   }
   return argv;
 }

@@ -15,7 +15,8 @@ namespace gg {
 // empty command.
 std::vector<std::string> split_command(const std::string& command);
 
-// Replaces every "{key}" in every word by its value.
+// Replaces every "{key}" in every word by its value. A "{name}" (lower-case letters and '_')
+// that is not a key throws InvalidInputError naming the known placeholders.
 std::vector<std::string> substitute_placeholders(std::vector<std::string> argv,
                                                  const std::map<std::string, std::string>& values);
 

@@ -17,6 +17,7 @@
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
 #include "gg/guide/segment.h"
+#include "gg/eval/silhouette.h"
 #include "gg/io/gltf.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
@@ -104,6 +105,32 @@ PixelFromXy fit_guide_to_mask(const TriMesh& guide, const cv::Mat& mask) {
   const double cx = r.x + 0.5 * r.width, cy = r.y + 0.5 * r.height;
   const double gx = 0.5 * (b.x0 + b.x1), gy = 0.5 * (b.y0 + b.y1);
   return make_pixel_from_xy(s, cx - s * gx, cy + s * gy);
+}
+
+// Mean absolute error (RGB in [0, 1]) between the textured result rendered in the image's own
+// camera and the image, over the pixels inside both the garment mask and the render.
+double texture_reproduction_error(const TriMesh& garment, const cv::Mat& texture, const cv::Mat& image,
+                                  const cv::Mat& mask, const PixelFromXy& A) {
+  const double f = std::min(1.0, 512.0 / std::max(image.cols, image.rows));
+  cv::Mat small, small_mask;
+  cv::resize(image, small, cv::Size(), f, f, cv::INTER_AREA);
+  cv::resize(mask, small_mask, small.size(), 0, 0, cv::INTER_NEAREST);
+  const TexturedRender tr =
+      render_textured(garment, texture, image_camera(scale_pixel_from_xy(A, f), small.cols, small.rows));
+  cv::Mat inside = (small_mask > 127) & (tr.mask > 0);
+  // Leave out a 2-pixel band at the outline, where a pixel mixes garment and background.
+  cv::erode(inside, inside, cv::Mat(), cv::Point(-1, -1), 2);
+  double sum = 0.0;
+  long n = 0;
+  for (int y = 0; y < small.rows; ++y) {
+    for (int x = 0; x < small.cols; ++x) {
+      if (!inside.at<unsigned char>(y, x)) continue;
+      const cv::Vec3b a = tr.color.at<cv::Vec3b>(y, x), b = small.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a[c]) - int(b[c])) / 255.0;
+      n += 3;
+    }
+  }
+  return n == 0 ? 1.0 : sum / double(n);
 }
 
 nlohmann::json matrix_json(const PixelFromXy& A) {
@@ -230,6 +257,13 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   write_mesh(guide, stage.path() / "guide.obj");
   TriMesh garment = templ;
   garment.V = r.V;
+  // How well the result matches the picture, measured the way a user would: the result drawn into
+  // the image through pixel_from_xy against the garment mask.
+  nlohmann::json fit_report;
+  {
+    const cv::Mat placed = silhouette_in_image(garment.V, garment.F, A, seg.mask.cols, seg.mask.rows);
+    fit_report["silhouette_iou"] = mask_iou(placed, seg.mask > 127);
+  }
   if (o.texture_size > 0 && garment.has_uvs()) {
     TextureInputs ti;
     if (!o.back_image.empty()) {
@@ -257,12 +291,16 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     write_png(make_contact_sheet(views, {"front", "90 deg", "back", "270 deg"}, 4),
               stage.path() / "renders" / "textured.png");
     extra["texture"] = tex.report;
-    // The report on disk gets the texture section too.
-    nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
-    j["texture"] = tex.report;
-    write_text_file(stage.path() / "report.json", j.dump(2) + "\n");
+    fit_report["texture_mae"] = texture_reproduction_error(garment, tex.texture, image.bgr, seg.mask, A);
   } else {
     write_glb(garment, stage.path() / "garment.glb");
+  }
+  {
+    // The report on disk gets the sections computed after the deformation outputs.
+    nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
+    if (extra.contains("texture")) j["texture"] = extra["texture"];
+    j["fit"] = fit_report;
+    write_text_file(stage.path() / "report.json", j.dump(2) + "\n");
   }
   {
     cv::Mat small;

@@ -42,6 +42,14 @@ th{background:#f4f4f4}.row{display:flex;gap:1em;flex-wrap:wrap}.row figure{margi
                    escape(r.value("image_file", "")), escape(r.value("template", "")),
                    escape(r.value("guide", "")), escape(r.value("mask_method", "")),
                    escape(r.value("stop_reason", "")));
+  if (r.contains("fit")) {
+    h += fmt::format("<p>Fit to the picture: silhouette IoU of the placed result with the mask <b>{}</b>",
+                     number(r["fit"], "silhouette_iou"));
+    if (r["fit"].contains("texture_mae"))
+      h += fmt::format(", textured render vs picture mean absolute error <b>{}</b> (RGB in [0, 1])",
+                       number(r["fit"], "texture_mae"));
+    h += ".</p>\n";
+  }
   if (r.contains("warnings")) {
     for (const auto& w : r["warnings"]) h += "<p class=\"warn\">warning: " + escape(w.get<std::string>()) + "</p>\n";
   }

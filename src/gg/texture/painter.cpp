@@ -7,9 +7,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
+#include "gg/core/process.h"
 #include "gg/io/image_io.h"
 #include "gg/texture/fill_atlas.h"
-#include "gg/texture/run_program.h"
 
 namespace gg {
 
@@ -56,7 +56,8 @@ CommandPainter::CommandPainter(std::string command_template, std::filesystem::pa
                                double timeout_s)
     : template_(std::move(command_template)), dir_(std::move(work_dir)), timeout_s_(timeout_s) {
   // Validate the template once, up front, so a typo fails before any work.
-  expand_command(template_, {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
+  substitute_placeholders(split_command(template_),
+                          {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
 }
 
 cv::Mat CommandPainter::paint(const ViewRequest& r) {
@@ -72,24 +73,15 @@ cv::Mat CommandPainter::paint(const ViewRequest& r) {
   write_png(r.render, render);
   write_png(r.unpainted, mask);
   write_png(depth_to_u8(r.depth, r.mask), depth);
-  const std::vector<std::string> argv =
-      expand_command(template_, {{"render", render.string()}, {"mask", mask.string()},
+  const std::vector<std::string> argv = substitute_placeholders(
+      split_command(template_), {{"render", render.string()}, {"mask", mask.string()},
                                  {"depth", depth.string()}, {"out", out.string()},
                                  {"prompt", r.prompt}});
-  const ProgramResult res = run_program(argv, timeout_s_);
-  auto tail = [&] {
-    std::string s = res.stderr_text;
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    const std::size_t nl = s.rfind('\n');
-    if (nl != std::string::npos) s = s.substr(nl + 1);
-    return s.empty() ? std::string() : ": " + s;
-  };
-  if (res.timed_out)
-    throw Error(fmt::format("painter {}: timed out after {} s{}", argv[0], timeout_s_, tail()));
-  if (res.exit_code != 0)
-    throw Error(fmt::format("painter {}: exit status {}{}", argv[0], res.exit_code, tail()));
-  if (!std::filesystem::exists(out))
-    throw Error(fmt::format("painter {}: did not write {}{}", argv[0], out.string(), tail()));
+  run_process_checked(argv, timeout_s_, "--painter-cmd");
+  if (!std::filesystem::exists(out)) {
+    throw InvalidInputError(
+        fmt::format("--painter-cmd: '{}' exited without writing {}", argv[0], out.string()));
+  }
   cv::Mat img = read_image(out);
   if (img.size() != r.render.size()) cv::resize(img, img, r.render.size(), 0, 0, cv::INTER_AREA);
   return img;

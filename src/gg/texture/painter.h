@@ -51,11 +51,11 @@ class ClassicalPainter : public Painter {
 cv::Mat inpaint_classical(const cv::Mat& image, const cv::Mat& to_fill, const cv::Mat& known,
                           double radius_px = 5.0);
 
-// Runs an external program per view. The template is split into words (see expand_command) and
+// Runs an external program per view. The template is split into words (gg/core/process.h) and
 // {render} {mask} {depth} {out} {prompt} are replaced by: the render (PNG), the pixels to paint
 // (PNG, white = unpainted mesh pixels), the depth (8-bit PNG, 0 off the mesh, brighter = nearer),
 // the image path the program must write, and the prompt. A non-zero exit, a time-out or a missing/
-// unreadable output throws Error with one line naming the program and the tail of its stderr.
+// unreadable output throws InvalidInputError with one line naming the program and the tail of its stderr.
 class CommandPainter : public Painter {
  public:
   CommandPainter(std::string command_template, std::filesystem::path work_dir,
