@@ -33,8 +33,13 @@ namespace gg {
 namespace fs = std::filesystem;
 
 DeformConfig GenerateOptions::default_generate_config() {
+  // Measured on the example pictures (docs/GENERATE.md): the silhouette term, and stronger
+  // triangle and Laplacian terms, which keep triangles healthy when a template must grow (T-shirt
+  // sleeves toward a long-sleeve picture) at a small cost in silhouette IoU.
   DeformConfig c;
   c.weights["sil"] = 2.0;
+  c.weights["triag"] = 10.0;
+  c.weights["lap"] = 5.0;
   return c;
 }
 
