@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
+#include "gg/io/image_io.h"
 
 // Only the header parsers are needed; static linkage keeps this copy of stb_image private to this
 // file (TinyGLTF may carry its own).
@@ -53,19 +54,6 @@ void check_dimensions(const fs::path& path, double w, double h, const char* what
         fmt::format("{}: image is {}x{}{}; at least {} pixels on each side are needed",
                     path.string(), w, h, what, kMinImageSide));
   }
-}
-
-cv::Mat to_8bit(const cv::Mat& img) {
-  if (img.depth() == CV_8U) return img;
-  cv::Mat out;
-  if (img.depth() == CV_16U) {
-    img.convertTo(out, CV_8U, 1.0 / 257.0);
-  } else if (img.depth() == CV_32F || img.depth() == CV_64F) {
-    img.convertTo(out, CV_8U, 255.0);
-  } else {
-    img.convertTo(out, CV_8U);
-  }
-  return out;
 }
 
 // The 8 EXIF orientations as transforms of the stored image; index 0 is the identity.

@@ -24,6 +24,8 @@ void check_readable(const fs::path& path) {
   if (!in) throw IoError(fmt::format("{}: cannot open image", path.string()));
 }
 
+}  // namespace
+
 cv::Mat to_8bit(const cv::Mat& img) {
   if (img.depth() == CV_8U) return img;
   cv::Mat out;
@@ -36,8 +38,6 @@ cv::Mat to_8bit(const cv::Mat& img) {
   }
   return out;
 }
-
-}  // namespace
 
 cv::Mat read_image(const fs::path& path) {
   check_readable(path);

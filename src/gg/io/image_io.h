@@ -16,6 +16,9 @@ cv::Mat read_image(const std::filesystem::path& path);
 // Uses cv::IMREAD_UNCHANGED, which does not apply the EXIF orientation. Errors as read_image.
 cv::Mat read_image_rgba(const std::filesystem::path& path);
 
+// 8-bit copy of an image of any depth (16-bit scaled by 1/257, float by 255).
+cv::Mat to_8bit(const cv::Mat& img);
+
 // Writes `image` (8- or 16-bit, 1, 3 or 4 channels) as PNG, atomically.
 void write_png(const cv::Mat& image, const std::filesystem::path& path);
 
