@@ -68,3 +68,22 @@ TEST(CliGenerate, ImagesThatAreNotGarmentsAreRefused) {
   EXPECT_FALSE(fs::exists(d / "out"));
   fs::remove_all(d);
 }
+
+TEST(CliTexture, PainterCommandRunsGarmentgenPaint) {
+  const fs::path d = temp_dir("texture");
+  ASSERT_EQ(run_cli("example-image tshirt --height 256 --out " + (d / "photo.png").string()).code, 0);
+  ASSERT_EQ(run_cli("shape tshirt --edge-length 0.04 --out " + (d / "tshirt.obj").string()).code, 0);
+  const std::string painter = std::string("--painter-cmd \"") + GG_CLI_PATH +
+                              " paint --render {render} --mask {mask} --depth {depth} --out {out}"
+                              " --prompt {prompt}\"";
+  const CliResult r = run_cli("texture --quiet --mesh " + (d / "tshirt.obj").string() + " --image " +
+                              (d / "photo.png").string() + " --texture-size 128 --max-views 2 " +
+                              painter + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"texture.png", "garment.obj", "garment.mtl", "garment.glb", "report.json"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_EQ(report["painter"].get<std::string>(), "command");
+  EXPECT_LT(report["harmonic_fill_fraction"].get<double>(), 0.5);
+  fs::remove_all(d);
+}

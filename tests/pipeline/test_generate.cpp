@@ -14,6 +14,7 @@
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/boundary_loops.h"
+#include "gg/mesh/primitives.h"
 #include "gg/mesh/quality.h"
 #include "gg/pipeline/example_image.h"
 #include "gg/pipeline/generate.h"
@@ -116,4 +117,25 @@ TEST(TemplateLibrary, AutoSelectionPrefersTheMatchingKind) {
   EXPECT_TRUE(ranking.front().first == "dress" || ranking.front().first == "tank-top")
       << ranking.front().first;
   EXPECT_THROW(gg::builtin_template("cape"), gg::InvalidInputError);
+}
+
+TEST(Generate, GuideContradictingTheTemplateIsReported) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const fs::path d = temp_dir("contradiction");
+  const cv::Mat photo = gg::make_example_photo("dress", 200);
+  gg::write_png(photo, d / "photo.png");
+  // A guide far wider than tall, for a dress template that is far taller than wide.
+  gg::write_mesh(gg::make_loft({{0.0, 2.0, 0.2}, {0.3, 2.2, 0.25}, {0.6, 1.8, 0.2}}, 24, 2),
+                 d / "wide.obj");
+  gg::GenerateOptions o;
+  o.image = d / "photo.png";
+  o.template_spec = "dress";
+  o.guide = d / "wide.obj";
+  o.out = d / "out";
+  o.deform.iterations = 5;
+  o.texture_size = 0;
+  const nlohmann::json report = gg::generate_garment(o);
+  ASSERT_FALSE(report["warnings"].empty());
+  EXPECT_NE(report["warnings"][0].get<std::string>().find("contradicts"), std::string::npos);
+  fs::remove_all(d);
 }
