@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "deform_options.h"
 #include "gg/core/log.h"
 #include "gg/io/image_io.h"
 #include "gg/pipeline/example_image.h"
@@ -12,10 +13,8 @@ namespace gg::cli {
 void register_generate(CLI::App& app) {
   struct Args {
     GenerateOptions o;
-    std::string image, mask, guide, out, config;
-    int iterations = -1;
-    long long seed = -1;
-    std::vector<std::string> weights;
+    std::string image, mask, guide, out;
+    DeformCliOptions deform;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -42,22 +41,14 @@ void register_generate(CLI::App& app) {
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
   cmd->add_option("--out", a->out, "Output directory")->required();
-  cmd->add_option("--config", a->config, "JSON deformation config");
-  cmd->add_option("--iterations", a->iterations, "Deformation iterations");
-  cmd->add_option("--seed", a->seed, "Random seed");
-  cmd->add_option("--weight", a->weights, "Loss weight NAME=VALUE (repeatable)");
+  a->deform.add_to(cmd);
   cmd->callback([a] {
     GenerateOptions o = a->o;
     o.image = a->image;
     o.mask = a->mask;
     o.guide = a->guide;
     o.out = a->out;
-    if (!a->config.empty()) {
-      o.deform = load_deform_config(a->config, GenerateOptions::default_generate_config());
-    }
-    if (a->iterations >= 0) o.deform.iterations = a->iterations;
-    if (a->seed >= 0) o.deform.seed = static_cast<std::uint64_t>(a->seed);
-    for (const std::string& w : a->weights) set_weight(o.deform, w);
+    o.deform = a->deform.resolve(GenerateOptions::default_generate_config());
     generate_garment(o);
     info("generate: results in {} (open report.html)", a->out);
   });

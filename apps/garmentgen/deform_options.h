@@ -1,0 +1,40 @@
+// The deformation options shared by `deform` and `generate`: a JSON config file and single
+// overrides on top of it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "gg/deform/deform_config.h"
+
+namespace gg::cli {
+
+struct DeformCliOptions {
+  std::string config;
+  int iterations = -1;
+  long long seed = -1;
+  std::vector<std::string> weights;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--config", config, "JSON deformation config (iterations, learning_rate, weights, ...)");
+    cmd->add_option("--iterations", iterations, "Number of iterations (overrides the config)");
+    cmd->add_option("--seed", seed, "Random seed (overrides the config)");
+    cmd->add_option("--weight", weights,
+                    "Loss weight NAME=VALUE (cd, cdrev, lap, triag, jac, open, 2d, sil, embed); "
+                    "repeatable");
+  }
+
+  // `base` with the config file's keys, then the single overrides, applied.
+  DeformConfig resolve(DeformConfig base) const {
+    DeformConfig c = config.empty() ? std::move(base) : load_deform_config(config, std::move(base));
+    if (iterations >= 0) c.iterations = iterations;
+    if (seed >= 0) c.seed = static_cast<std::uint64_t>(seed);
+    for (const std::string& w : weights) set_weight(c, w);
+    return c;
+  }
+};
+
+}  // namespace gg::cli
