@@ -8,6 +8,7 @@
 #include "gg/deform/deform.h"
 #include "gg/eval/deform_report.h"
 #include "gg/io/mesh_io.h"
+#include "gg/pipeline/template_library.h"
 
 namespace gg::cli {
 
@@ -19,13 +20,15 @@ void register_deform(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "deform", "Deform a template toward a coarse watertight guide mesh (Jacobians + Poisson)");
-  cmd->add_option("--template", a->templ, "Template mesh (.obj/.ply/.gltf/.glb)")->required();
+  cmd->add_option("--template", a->templ,
+                  "Template mesh (.obj/.ply/.gltf/.glb) or a built-in name (tshirt, tank-top, dress, skirt, trousers)")
+      ->required();
   cmd->add_option("--guide", a->guide, "Guide mesh, watertight and coarse")->required();
   cmd->add_option("--out", a->out, "Output directory")->required();
   a->deform.add_to(cmd);
   cmd->callback([a] {
     const DeformConfig config = a->deform.resolve(DeformConfig{});
-    const TriMesh templ = read_mesh(a->templ);
+    const TriMesh templ = load_template(a->templ);
     const TriMesh guide = read_mesh(a->guide);
     const DeformResult r = deform_to_guide(templ, guide, config);
     write_deform_outputs(a->out, templ, guide, r, config,

@@ -180,12 +180,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
          ranking.front().second);
     templ = builtin_template(template_name);
   } else {
-    const auto& names = builtin_template_names();
-    if (std::find(names.begin(), names.end(), o.template_spec) != names.end()) {
-      templ = builtin_template(o.template_spec);
-    } else {
-      templ = read_mesh(o.template_spec);
-    }
+    templ = load_template(o.template_spec);
   }
   const Eigen::RowVector3d ext = templ.V.colwise().maxCoeff() - templ.V.colwise().minCoeff();
   const double template_depth_to_width = ext.z() / std::max(ext.x(), 1e-12);

@@ -7,6 +7,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/eval/silhouette.h"
+#include "gg/io/mesh_io.h"
 #include "gg/mesh/garment_shapes.h"
 
 namespace gg {
@@ -26,6 +27,12 @@ TriMesh builtin_template(const std::string& name) {
   std::string list;
   for (const auto& n : builtin_template_names()) list += (list.empty() ? "" : ", ") + n;
   throw InvalidInputError(fmt::format("unknown template '{}' (built-in: {}; or a mesh file)", name, list));
+}
+
+TriMesh load_template(const std::string& spec) {
+  const auto& names = builtin_template_names();
+  if (std::find(names.begin(), names.end(), spec) != names.end()) return builtin_template(spec);
+  return read_mesh(spec);
 }
 
 double front_silhouette_match(const TriMesh& mesh, const cv::Mat& mask, int size) {

@@ -18,6 +18,9 @@ const std::vector<std::string>& builtin_template_names();
 // The built-in template `name` (about 5K faces). Throws InvalidInputError for an unknown name.
 TriMesh builtin_template(const std::string& name);
 
+// A built-in template by name, or else the mesh file at `spec`.
+TriMesh load_template(const std::string& spec);
+
 // IoU between a mesh's front silhouette and a mask, each stretched so that its bounding box fills
 // the same square (x and y scaled separately: shape, not proportions, decides).
 double front_silhouette_match(const TriMesh& mesh, const cv::Mat& mask, int size = 128);
