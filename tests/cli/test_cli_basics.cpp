@@ -117,6 +117,14 @@ TEST(Cli, DeformWritesOutputsInTemplateLayout) {
   EXPECT_EQ(report["output"]["vertices"].get<int>(), tube.num_vertices());
   EXPECT_EQ(report["output"]["uvs"].get<int>(), int(tube.UV.rows()));
 
+  // A built-in template by name.
+  const CliResult named = run_cli("deform --quiet --template tshirt --guide " + (d / "guide.obj").string() +
+                                  " --iterations 3 --config " + (d / "config.json").string() +
+                                  " --out " + (d / "named").string());
+  ASSERT_EQ(named.code, 0) << named.out;
+  const auto named_report = nlohmann::json::parse(std::ifstream(d / "named" / "report.json"));
+  EXPECT_EQ(named_report["input"]["boundary_loops"]["count"].get<int>(), 4);
+
   const CliResult bad = run_cli("deform --template " + (d / "tube.obj").string() + " --guide " +
                                 (d / "guide.obj").string() + " --out " + (d / "out2").string() +
                                 " --weight nope=1");
