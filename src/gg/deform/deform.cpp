@@ -17,6 +17,7 @@
 #include "gg/deform/losses/jacobian_identity_loss.h"
 #include "gg/deform/losses/laplacian_loss.h"
 #include "gg/deform/losses/opening_loss.h"
+#include "gg/deform/losses/repulsion_loss.h"
 #include "gg/deform/losses/triangle_loss.h"
 #include "gg/geometry/sample_surface.h"
 #include "gg/mesh/boundary_loops.h"
@@ -153,6 +154,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   const LaplacianLoss lap(V0, F);
   const TriangleLoss triag(V0, F);
   const OpeningLoss opening(V0, loops);
+  const RepulsionLoss repulsion(V0, F);
   ChamferLoss chamfer;
   if (cfg.protect_openings && !loops.empty()) {
     chamfer.set_protected_faces(rim_faces(int(V0.rows()), F, loops, 2));
@@ -278,6 +280,15 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
         log.terms["open"] = e;
         total += cfg.weight("open") * e;
         grad_V += cfg.weight("open") * g;
+      });
+    }
+    if (cfg.weight("repel") > 0.0) {
+      timer.time("repel", [&] {
+        int pairs = 0;
+        const double e = repulsion.evaluate(V, &g, &pairs);
+        log.terms["repel"] = e;
+        total += cfg.weight("repel") * e;
+        grad_V += cfg.weight("repel") * g;
       });
     }
     if (use_2d) {

@@ -1,5 +1,6 @@
 #include "gg/geometry/nearest_points.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #include <nanoflann.hpp>
@@ -46,6 +47,28 @@ Eigen::VectorXd NearestPoints::squared_distances(const Eigen::Ref<const MatX3d>&
     }
   }, 256);
   return d;
+}
+
+std::vector<std::pair<int, int>> NearestPoints::pairs_within(double radius) const {
+  const Eigen::Index n = index_->P.rows();
+  const std::size_t chunk = 512;
+  std::vector<std::vector<std::pair<int, int>>> found(num_chunks(std::size_t(n), chunk));
+  parallel_chunks(std::size_t(n), chunk, [&](std::size_t c, std::size_t b, std::size_t e) {
+    std::vector<std::pair<std::uint32_t, double>> matches;
+    for (std::size_t i = b; i < e; ++i) {
+      const double q[3] = {index_->P(Eigen::Index(i), 0), index_->P(Eigen::Index(i), 1),
+                           index_->P(Eigen::Index(i), 2)};
+      matches.clear();
+      index_->tree->radiusSearch(q, radius * radius, matches, nanoflann::SearchParams(32, 0.0, false));
+      for (const auto& [j, d2] : matches) {
+        if (j > i && d2 < radius * radius) found[c].emplace_back(int(i), int(j));
+      }
+    }
+    std::sort(found[c].begin(), found[c].end());
+  });
+  std::vector<std::pair<int, int>> pairs;
+  for (auto& f : found) pairs.insert(pairs.end(), f.begin(), f.end());
+  return pairs;
 }
 
 }  // namespace gg

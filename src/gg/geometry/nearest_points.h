@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -20,6 +22,9 @@ class NearestPoints {
 
   // For each row of Q: the squared distance to the nearest point of P (#Q), in parallel.
   Eigen::VectorXd squared_distances(const Eigen::Ref<const MatX3d>& Q) const;
+
+  // All pairs (i, j), i < j, of points of P closer than `radius`, sorted.
+  std::vector<std::pair<int, int>> pairs_within(double radius) const;
 
  private:
   struct Index;

@@ -1,0 +1,40 @@
+// Repulsion between parts of the garment that are apart in the template (the front and back
+// layers, a sleeve and the torso): the Chamfer and render terms can pull them into each other,
+// which a cloth simulator cannot untangle. Vertex pairs closer than r now whose template distance
+// exceeds rest_factor·r are pushed apart:
+//
+//   E(V) = (1/#V) Σ_{(i,j) ∈ P} (1 − d_ij / r)²,   P = { i < j : d_ij = ‖v_i − v_j‖ < r,
+//                                                         ‖v0_i − v0_j‖ > rest_factor·r }
+//
+// r defaults to the template's mean edge length. The pair set is found anew at every call
+// (KD-tree over the current vertices) and held fixed for the gradient, which is exact almost
+// everywhere: dE/dv_i = −(2/#V) Σ_j (1 − d_ij/r) (v_i − v_j) / (r d_ij).
+#pragma once
+
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg {
+
+struct RepulsionLossOptions {
+  double radius = 0.0;       // 0: the template's mean edge length
+  double rest_factor = 2.0;  // pairs closer than this many radii in the template are neighbours
+};
+
+class RepulsionLoss {
+ public:
+  // V0 #V by 3 template positions, F #F by 3 (only used for the mean edge length). Throws
+  // InvalidInputError on an empty template or a non-positive radius.
+  RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
+                const RepulsionLossOptions& options = {});
+  // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE/dV. `num_pairs` (when
+  // not null) receives the number of repelled pairs.
+  double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs = nullptr) const;
+  double radius() const { return radius_; }
+
+ private:
+  MatX3d V0_;
+  double radius_ = 0.0;
+  double rest_factor_ = 2.0;
+};
+
+}  // namespace gg
