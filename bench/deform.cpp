@@ -77,8 +77,8 @@ double load_average() {
 }
 
 const std::vector<std::string>& loop_phases() {
-  static const std::vector<std::string> p = {"solve", "chamfer", "lap",      "triag",
-                                             "open",  "2d",      "backward", "adam"};
+  static const std::vector<std::string> p = {"solve", "chamfer", "lap", "triag",    "open",
+                                             "repel", "2d",      "sil", "backward", "adam"};
   return p;
 }
 
