@@ -1,5 +1,5 @@
-// Helpers shared by the mesh I/O tests: a private temporary folder per test and a check that a
-// call throws a given exception type whose message contains given text.
+// Helpers shared by the mesh I/O tests: a private temporary folder per test, exact matrix
+// comparison, and a check that a call throws a given exception type whose message contains given text.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -32,6 +32,12 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// Same shape and exactly the same values (no tolerance: the readers must round-trip exactly).
+template <typename A, typename B>
+inline bool same(const A& a, const B& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
 
 inline void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary);

@@ -13,14 +13,10 @@
 
 namespace fs = std::filesystem;
 using gg::test::TempDir;
+using gg::test::same;
 using gg::test::write_bytes;
 
 namespace {
-
-template <typename A, typename B>
-bool same(const A& a, const B& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
-}
 
 // A sphere whose vertices, UVs, normals and faces are shuffled and whose coordinates use all 17
 // significant digits, so that any reordering or rounding in the writer or reader shows.

@@ -12,14 +12,10 @@
 
 namespace fs = std::filesystem;
 using gg::test::TempDir;
+using gg::test::same;
 using gg::test::write_bytes;
 
 namespace {
-
-template <typename A, typename B>
-bool same(const A& a, const B& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
-}
 
 // Appends a value in the requested byte order.
 template <typename T>

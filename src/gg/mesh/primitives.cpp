@@ -23,6 +23,25 @@ TriMesh with_shared_uvs(MatX3d V, MatX3i F, MatX2d UV) {
   return m;
 }
 
+// Faces of a closed surface of `rings` latitude rings of `segments` vertices each (ring j, vertex
+// i at index first + j * segments + i), closed by fans to a south pole below ring 0 and a north
+// pole above the last ring; counter-clockwise seen from outside.
+MatX3i capped_ring_faces(int rings, int segments, int first, int south, int north) {
+  std::vector<Eigen::Vector3i> faces;
+  auto at = [&](int j, int i) { return first + j * segments + (i % segments); };
+  for (int i = 0; i < segments; ++i) faces.emplace_back(south, at(0, i + 1), at(0, i));
+  for (int j = 0; j + 1 < rings; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      faces.emplace_back(at(j, i), at(j, i + 1), at(j + 1, i + 1));
+      faces.emplace_back(at(j, i), at(j + 1, i + 1), at(j + 1, i));
+    }
+  }
+  for (int i = 0; i < segments; ++i) faces.emplace_back(at(rings - 1, i), at(rings - 1, i + 1), north);
+  MatX3i F(Eigen::Index(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) F.row(Eigen::Index(f)) = faces[f].transpose();
+  return F;
+}
+
 }  // namespace
 
 TriMesh make_grid(double w, double h, int nx, int ny) {
@@ -139,20 +158,9 @@ TriMesh make_sphere(double r, int segments, int rings) {
   }
   const int north = 1 + nlat * segments;
   V.row(north) << 0, r, 0;
-  std::vector<Eigen::Vector3i> faces;
-  auto ring = [&](int j, int i) { return 1 + j * segments + (i % segments); };
-  for (int i = 0; i < segments; ++i) faces.emplace_back(0, ring(0, i + 1), ring(0, i));
-  for (int j = 0; j + 1 < nlat; ++j) {
-    for (int i = 0; i < segments; ++i) {
-      faces.emplace_back(ring(j, i), ring(j, i + 1), ring(j + 1, i + 1));
-      faces.emplace_back(ring(j, i), ring(j + 1, i + 1), ring(j + 1, i));
-    }
-  }
-  for (int i = 0; i < segments; ++i) faces.emplace_back(ring(nlat - 1, i), ring(nlat - 1, i + 1), north);
   TriMesh m;
   m.V = std::move(V);
-  m.F.resize(faces.size(), 3);
-  for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(f) = faces[f].transpose();
+  m.F = capped_ring_faces(nlat, segments, 1, 0, north);
   // Spherical UVs per corner with a seam at the wrap-around.
   m.UV.resize(m.F.rows() * 3, 2);
   m.FUV.resize(m.F.rows(), 3);
@@ -245,20 +253,9 @@ TriMesh make_loft(const std::vector<LoftSection>& sections, int segments, int su
   const int south = nr * segments, north = south + 1;
   V.row(south) << 0, rings.front().y - 0.5 * gap, 0;
   V.row(north) << 0, rings.back().y + 0.5 * gap, 0;
-  std::vector<Eigen::Vector3i> faces;
-  auto at = [&](int j, int i) { return j * segments + (i % segments); };
-  for (int i = 0; i < segments; ++i) faces.emplace_back(south, at(0, i + 1), at(0, i));
-  for (int j = 0; j + 1 < nr; ++j) {
-    for (int i = 0; i < segments; ++i) {
-      faces.emplace_back(at(j, i), at(j, i + 1), at(j + 1, i + 1));
-      faces.emplace_back(at(j, i), at(j + 1, i + 1), at(j + 1, i));
-    }
-  }
-  for (int i = 0; i < segments; ++i) faces.emplace_back(at(nr - 1, i), at(nr - 1, i + 1), north);
   TriMesh m;
   m.V = std::move(V);
-  m.F.resize(Eigen::Index(faces.size()), 3);
-  for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(Eigen::Index(f)) = faces[f].transpose();
+  m.F = capped_ring_faces(nr, segments, 0, south, north);
   return m;
 }
 
