@@ -73,6 +73,7 @@ gg_module(guide DEPS gg_geometry gg_io)
 gg_module(texture DEPS gg_render gg_io)
 gg_module(eval DEPS gg_deform gg_render gg_io)
 gg_module(pipeline DEPS gg_eval gg_guide gg_texture gg_deform)
+gg_module(sim DEPS gg_geometry gg_render gg_io)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
