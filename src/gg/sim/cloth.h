@@ -24,7 +24,7 @@ struct ClothParams {
   double bend_compliance = 2e5;
   double stretch_limit = 0.10;  // max relative edge strain enforced (hard constraint; < 0: none)
   bool flat_rest = false;       // bending rest angles flat instead of measured on the input
-  double air_damping = 0.5;     // 1/s: velocities decay as exp(-air_damping t)
+  double air_damping = 1.0;     // 1/s: velocities decay as exp(-air_damping t)
   Eigen::Vector3d gravity{0, -9.81, 0};  // m/s^2
   double thickness = 0.004;  // m, collision distance to the body
   double friction = 0.3;     // Coulomb coefficient against the body
@@ -33,8 +33,9 @@ struct ClothParams {
   // shape; <= 0: half the median rest edge length.
   double self_thickness = 0;
   int substeps = 20;  // per frame
-  // Body signed-distance grid: cells along the body's longest bounding-box side.
-  int sdf_resolution = 160;
+  // m, cell size of the body's signed-distance grid (trilinear; parts thinner than about a cell
+  // are blurred).
+  double sdf_cell = 0.008;
 };
 
 struct FrameStats {
