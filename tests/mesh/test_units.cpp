@@ -16,11 +16,15 @@ TEST(Units, InfersTheUnitThatMakesAGarmentPlausible) {
   EXPECT_EQ(infer_unit_from_extent(7.2), LengthUnit::kDecimetre);
   EXPECT_EQ(infer_unit_from_extent(720.0), LengthUnit::kMillimetre);
   EXPECT_EQ(infer_unit_from_extent(1750.0), LengthUnit::kMillimetre);
+  EXPECT_EQ(infer_unit_from_extent(17.5), LengthUnit::kDecimetre);  // MakeHuman body in dm
+  EXPECT_EQ(infer_unit_from_extent(2.0), LengthUnit::kMetre);       // the normalised frame
+  EXPECT_EQ(infer_unit_from_extent(30.0), LengthUnit::kCentimetre);
+  EXPECT_EQ(infer_unit_from_extent(0.3), LengthUnit::kMetre);
 }
 
 TEST(Units, ImplausibleExtentsFallBackToMetresAndSaySo) {
   bool plausible = true;
-  EXPECT_EQ(infer_unit_from_extent(1e6, &plausible), LengthUnit::kMetre);
+  EXPECT_EQ(infer_unit_from_extent(1e7, &plausible), LengthUnit::kMetre);
   EXPECT_FALSE(plausible);
   EXPECT_EQ(infer_unit_from_extent(std::numeric_limits<double>::quiet_NaN(), &plausible),
             LengthUnit::kMetre);

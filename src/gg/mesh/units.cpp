@@ -3,6 +3,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include "gg/core/errors.h"
 
@@ -45,20 +46,24 @@ std::optional<LengthUnit> parse_unit(std::string_view text) {
 }
 
 LengthUnit infer_unit_from_extent(double longest_side, bool* plausible) {
-  constexpr double kMin = 0.1, kMax = 3.5;
-  constexpr std::array<LengthUnit, 4> kOrder = {LengthUnit::kMetre, LengthUnit::kCentimetre,
-                                                LengthUnit::kDecimetre, LengthUnit::kMillimetre};
-  if (std::isfinite(longest_side) && longest_side > 0.0) {
-    for (LengthUnit u : kOrder) {
-      const double metres = longest_side * metres_per_unit(u);
-      if (metres >= kMin && metres <= kMax) {
-        if (plausible) *plausible = true;
-        return u;
-      }
+  constexpr double kTypical = 0.8, kMin = 0.05, kMax = 5.0;
+  constexpr std::array<LengthUnit, 4> kUnits = {LengthUnit::kMetre, LengthUnit::kDecimetre,
+                                                LengthUnit::kCentimetre, LengthUnit::kMillimetre};
+  if (plausible) *plausible = false;
+  if (!std::isfinite(longest_side) || longest_side <= 0.0) return LengthUnit::kMetre;
+  LengthUnit best = LengthUnit::kMetre;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (LengthUnit u : kUnits) {  // strict < keeps the larger unit on a tie
+    const double distance = std::abs(std::log(longest_side * metres_per_unit(u) / kTypical));
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = u;
     }
   }
-  if (plausible) *plausible = false;
-  return LengthUnit::kMetre;
+  const double metres = longest_side * metres_per_unit(best);
+  if (metres < kMin || metres > kMax) return LengthUnit::kMetre;
+  if (plausible) *plausible = true;
+  return best;
 }
 
 UnitChoice choose_unit(const std::string& given, double longest_side, const std::string& option) {

@@ -22,9 +22,11 @@ std::string_view unit_name(LengthUnit unit);
 std::optional<LengthUnit> parse_unit(std::string_view text);
 
 // The unit a garment or body of the given longest bounding-box side (in file units) is most
-// plausibly in: the first of m, cm, dm, mm (in that order of preference) that makes the longest side
-// between 0.1 m and 3.5 m. Extents no unit makes plausible (or non-finite / non-positive ones) fall
-// back to metres; `plausible` (if given) says whether a unit matched.
+// plausibly in: the one of m, dm, cm, mm that brings the longest side closest, on a log scale, to
+// 0.8 m (a typical garment; bodies are 1.5-1.9 m). So up to 2.53 file units reads as metres, up to
+// 25.3 as decimetres (a 1.7 m body in dm), up to 253 as centimetres, above as millimetres. When even
+// the best unit leaves the side outside 0.05-5 m, or it is not finite and positive, the answer is
+// metres and `plausible` (if given) is false.
 LengthUnit infer_unit_from_extent(double longest_side, bool* plausible = nullptr);
 
 // How the unit of a file was decided, for reports: the unit plus "given" or "inferred".
