@@ -2,13 +2,21 @@
 // gets closer to the target.
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <memory>
+
 #include "gg/core/log.h"
 #include "gg/geometry/align.h"
 #include "gg/deform/deform.h"
+#include "gg/deform/losses/laplacian_loss.h"
+#include "gg/deform/losses/opening_loss.h"
+#include "gg/deform/losses/repulsion_loss.h"
+#include "gg/deform/losses/triangle_loss.h"
 #include "gg/eval/compare.h"
 #include "gg/mesh/boundary_loops.h"
 #include "gg/mesh/primitives.h"
 #include "gg/mesh/quality.h"
+#include "deform/test_loss_common.h"
 
 namespace {
 
@@ -132,4 +140,98 @@ TEST(DeformRobustness, NonFiniteStepsRollBackAndStopWithAReason) {
   const gg::MatX3d expected =
       gg::unit_box_frame(target.V).from_frame(gg::unit_box_frame(tube.V).to_frame(tube.V));
   EXPECT_LT((r.V - expected).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// Every regulariser does its job: a tube pulled toward a flat, wide closed guide (its front and
+// back walls are pulled together, its openings toward the guide's caps) ends with a larger value
+// of each regulariser's own energy when that regulariser alone is switched off. A deformation
+// that ignored any one weight (or a term left out of the objective) fails here.
+TEST(DeformEndToEnd, EachRegulariserImprovesItsOwnMeasure) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 16, 8);
+  const gg::TriMesh flat = gg::make_loft(
+      {{-0.5, 0.40, 0.05}, {-0.2, 0.55, 0.06}, {0.2, 0.55, 0.06}, {0.5, 0.40, 0.05}}, 24, 3);
+  gg::DeformConfig c = small_config();
+  c.iterations = 120;
+  c.cd_decay_start = 80;
+  c.mesh_samples = 800;
+  c.guide_samples = 800;
+  c.weights["2d"] = 0.0;
+  // Measures in the shared frame of the template (where the losses live).
+  const gg::Similarity tf = gg::unit_box_frame(tube.V), gf = gg::unit_box_frame(flat.V);
+  const gg::MatX3d V0 = tf.to_frame(tube.V);
+  auto in_frame = [&](const gg::MatX3d& Vg) { return gf.to_frame(Vg); };
+  gg::LaplacianLoss lap(V0, tube.F);
+  gg::TriangleLoss triag(V0, tube.F);
+  gg::OpeningLoss open(V0, gg::test::tube_loops(16, 8));
+  gg::RepulsionLoss repel(V0, tube.F);
+  auto measure = [&](const std::string& name, const gg::MatX3d& V) {
+    if (name == "lap") return lap.evaluate(V, nullptr);
+    if (name == "triag") return triag.evaluate(V, nullptr).total();
+    if (name == "open") return open.evaluate(V, nullptr);
+    return repel.evaluate(V, nullptr);
+  };
+  const gg::MatX3d all = in_frame(gg::deform_to_guide(tube, flat, c).V);
+  for (const std::string name : {"lap", "triag", "open", "repel"}) {
+    gg::DeformConfig without = c;
+    without.weights[name] = 0.0;
+    const gg::MatX3d V = in_frame(gg::deform_to_guide(tube, flat, without).V);
+    const double with_it = measure(name, all), without_it = measure(name, V);
+    EXPECT_GT(without_it, 1.1 * with_it + 1e-12) << name << ": with " << with_it << ", without " << without_it;
+  }
+}
+
+namespace {
+
+// A term that returns a NaN gradient at chosen iterations (and nothing otherwise), to drive the
+// optimiser's rollback through the gradient path rather than through the positions.
+class NanGradientTerm : public gg::LossTerm {
+ public:
+  NanGradientTerm(int from, int count) : LossTerm("embed", gg::LossDomain::kPositions), from_(from), count_(count) {}
+  double value_and_gradient(const gg::LossState& s, gg::MatX3d* grad, gg::LossLog& log) override {
+    const bool poison = s.iteration >= from_ && calls_ < count_;
+    if (poison) ++calls_;
+    if (grad) {
+      grad->setZero(s.V.rows(), 3);
+      if (poison) (*grad)(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    }
+    log["embed"] = 0.0;
+    return 0.0;
+  }
+
+ private:
+  int from_, count_, calls_ = 0;
+};
+
+}  // namespace
+
+TEST(DeformRobustness, NanGradientRollsBackToTheBestIterateWithASmallerStep) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 12, 4);
+  gg::DeformConfig c = small_config();
+  c.iterations = 30;
+  c.weights["2d"] = 0.0;
+  c.weights["embed"] = 1.0;
+  std::vector<std::unique_ptr<gg::LossTerm>> extra;
+  extra.push_back(std::make_unique<NanGradientTerm>(10, 2));
+  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, std::move(extra));
+  EXPECT_EQ(r.rollbacks, 2);
+  EXPECT_EQ(r.iterations_run, 30);
+  EXPECT_NE(r.stop_reason.find("completed"), std::string::npos) << r.stop_reason;
+  ASSERT_TRUE(r.V.allFinite());
+  // The two poisoned iterations are not in the history, and the step was halved twice.
+  ASSERT_EQ(r.history.size(), 28u);
+  EXPECT_NEAR(r.history.back().learning_rate, 0.25 * c.learning_rate, 1e-15);
+  EXPECT_NEAR(r.history.front().learning_rate, c.learning_rate, 1e-15);
+
+  // A gradient that stays NaN uses up the rollbacks and stops with a reason.
+  gg::DeformConfig c2 = c;
+  c2.max_rollbacks = 3;
+  std::vector<std::unique_ptr<gg::LossTerm>> always;
+  always.push_back(std::make_unique<NanGradientTerm>(0, 1000));
+  const gg::DeformResult r2 = gg::deform_to_guide(tube, barrel_target(), c2, {}, std::move(always));
+  EXPECT_EQ(r2.rollbacks, 3);
+  EXPECT_NE(r2.stop_reason.find("non-finite"), std::string::npos) << r2.stop_reason;
+  EXPECT_TRUE(r2.history.empty());
+  ASSERT_TRUE(r2.V.allFinite());
 }

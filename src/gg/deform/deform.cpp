@@ -14,9 +14,11 @@
 #include "gg/geometry/align.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/losses/chamfer_loss.h"
+#include "gg/deform/losses/chamfer_term.h"
 #include "gg/deform/losses/jacobian_identity_loss.h"
 #include "gg/deform/losses/laplacian_loss.h"
 #include "gg/deform/losses/opening_loss.h"
+#include "gg/deform/losses/render_terms.h"
 #include "gg/deform/losses/repulsion_loss.h"
 #include "gg/deform/losses/triangle_loss.h"
 #include "gg/geometry/sample_surface.h"
@@ -108,8 +110,55 @@ double chamfer_schedule(const DeformConfig& c, int i) {
   return 1.0 + (c.cd_decay_final - 1.0) * std::clamp(u, 0.0, 1.0);
 }
 
+DeformObjective make_deform_objective(const JacobianDeformer& deformer,
+                                      const Eigen::Ref<const MatX3d>& G,
+                                      const Eigen::Ref<const MatX3i>& GF, const DeformConfig& cfg,
+                                      const std::vector<std::vector<int>>& loops,
+                                      const SilhouetteTarget* silhouette) {
+  LossWeights weights(cfg.weights);
+  for (const char* name : {"cd", "cdrev"}) {
+    weights.set_schedule(name, [cfg](int it) { return chamfer_schedule(cfg, it); });
+  }
+  DeformObjective objective(deformer, std::move(weights));
+  const MatX3d& V0 = deformer.template_vertices();
+  const MatX3i& F = deformer.faces();
+
+  std::vector<bool> protected_faces;
+  if (cfg.protect_openings && !loops.empty()) {
+    protected_faces = rim_faces(int(V0.rows()), F, loops, 2);
+  }
+  objective.add(std::make_unique<ChamferTerm>(
+      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples}, std::move(protected_faces)));
+  objective.add(std::make_unique<LaplacianLoss>(V0, F));
+  objective.add(std::make_unique<TriangleLoss>(V0, F));
+  if (!loops.empty()) objective.add(std::make_unique<OpeningLoss>(V0, loops));
+  objective.add(std::make_unique<RepulsionLoss>(V0, F));
+
+  RenderLossOptions ropts;
+  ropts.views = cfg.views;
+  ropts.size = cfg.view_size;
+  if (cfg.weight("2d") > 0.0) {
+    // 2D supervision: a bank of guide renders from random cameras, K of them drawn per iteration.
+    const auto t0 = Clock::now();
+    std::vector<TargetView> bank;
+    Rng cam_rng(cfg.seed ^ 0x9e3779b97f4a7c15ull);
+    RenderLossOptions bank_opts = ropts;
+    bank_opts.views = std::max(48, cfg.views);
+    const std::vector<Camera> cams = RenderLoss2D(GF, bank_opts).sample_views(cam_rng);
+    for (const Camera& cam : cams) bank.push_back(render_target_view(G, GF, cam, ropts.render));
+    objective.add(std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank)));
+    objective.add_seconds("guide_views", seconds_since(t0));
+  }
+  if (silhouette) {
+    objective.add(std::make_unique<SilhouetteTerm>(F, ropts, silhouette->camera, silhouette->mask));
+  }
+  objective.add(std::make_unique<JacobianIdentityLoss>(deformer.areas()));
+  return objective;
+}
+
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
-                             const ImageFit& image) {
+                             const ImageFit& image,
+                             std::vector<std::unique_ptr<LossTerm>> extra_terms) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;
@@ -151,53 +200,31 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   }
   result.num_openings = int(loops.size());
 
-  const LaplacianLoss lap(V0, F);
-  const TriangleLoss triag(V0, F);
-  const OpeningLoss opening(V0, loops);
-  const RepulsionLoss repulsion(V0, F);
-  ChamferLoss chamfer;
-  if (cfg.protect_openings && !loops.empty()) {
-    chamfer.set_protected_faces(rim_faces(int(V0.rows()), F, loops, 2));
-  }
-
-  // 2D supervision: a bank of guide renders from random cameras, K of them drawn per iteration.
-  Rng rng(cfg.seed);
-  const bool use_2d = cfg.weight("2d") > 0.0;
-  RenderLossOptions ropts;
-  ropts.views = cfg.views;
-  ropts.size = cfg.view_size;
-  RenderLoss2D render_loss(F, ropts);
-  std::vector<TargetView> bank;
-  if (use_2d) {
-    timer.time("guide_views", [&] {
-      Rng cam_rng(cfg.seed ^ 0x9e3779b97f4a7c15ull);
-      RenderLossOptions bank_opts = ropts;
-      bank_opts.views = std::max(48, cfg.views);
-      const std::vector<Camera> cams = RenderLoss2D(guide.F, bank_opts).sample_views(cam_rng);
-      for (const Camera& cam : cams) bank.push_back(render_target_view(G, guide.F, cam, ropts.render));
-    });
-  }
+  const OpeningLoss opening(V0, loops);  // for the report's opening ratios
 
   // Silhouette against the input mask, in the image's camera expressed in the normalised frame:
   // x_guide = x_frame / scale + centre, so pixel = A (x_guide, y_guide, 1) = A' (x_frame, y_frame, 1).
   const bool use_sil = cfg.weight("sil") > 0.0 && !image.empty();
-  Camera sil_camera;
-  RenderImage sil_mask;
+  SilhouetteTarget sil;
   if (use_sil) {
     Eigen::Matrix3d to_guide = Eigen::Matrix3d::Identity();
     to_guide(0, 0) = to_guide(1, 1) = 1.0 / gframe.scale;
     to_guide(0, 2) = gframe.centre.x();
     to_guide(1, 2) = gframe.centre.y();
     const PixelFromXy A = image.pixel_from_xy * to_guide;
-    sil_camera = image_camera(A, image.mask.cols, image.mask.rows);
-    sil_mask.width = image.mask.cols;
-    sil_mask.height = image.mask.rows;
-    sil_mask.channels = 1;
-    sil_mask.data.resize(std::size_t(image.mask.total()));
+    sil.camera = image_camera(A, image.mask.cols, image.mask.rows);
+    sil.mask.width = image.mask.cols;
+    sil.mask.height = image.mask.rows;
+    sil.mask.channels = 1;
+    sil.mask.data.resize(std::size_t(image.mask.total()));
     for (int y = 0; y < image.mask.rows; ++y)
       for (int x = 0; x < image.mask.cols; ++x)
-        sil_mask.data[std::size_t(y) * image.mask.cols + x] = image.mask.at<unsigned char>(y, x) > 127 ? 1.0 : 0.0;
+        sil.mask.data[std::size_t(y) * image.mask.cols + x] = image.mask.at<unsigned char>(y, x) > 127 ? 1.0 : 0.0;
   }
+  DeformObjective objective =
+      make_deform_objective(deformer, G, guide.F, cfg, loops, use_sil ? &sil : nullptr);
+  for (auto& term : extra_terms) objective.add(std::move(term));
+  Rng rng(cfg.seed);
 
   // --- optimisation ------------------------------------------------------------------------
   const Eigen::Index nF = deformer.num_faces();
@@ -209,7 +236,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   Adam adam(P.rows(), P.cols(), {.lr = cfg.learning_rate});
 
   Progress progress("deform", cfg.iterations);
-  MatX3d V = V0, grad_V(V0.rows(), 3), g;
+  MatX3d V = V0;
   result.stop_reason = fmt::format("completed {} iterations", cfg.iterations);
   // On non-finite positions, losses or gradients: back to the best iterate with a smaller step.
   // Returns false when the rollbacks are used up (the run stops).
@@ -232,8 +259,6 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     IterationLog log;
     log.iteration = it;
     log.learning_rate = adam.lr();
-    const double sched = chamfer_schedule(cfg, it);
-    const double w_cd = cfg.weight("cd") * sched, w_cdrev = cfg.weight("cdrev") * sched;
     V = timer.time("solve", [&] { return deformer.solve(P.topRows(3 * nF), P.row(3 * nF)); });
     // In the shared frame the garment spans about 2 units; far beyond that the run has diverged
     // even while the numbers are still finite (areas and squared distances would overflow).
@@ -241,91 +266,10 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
       if (!roll_back(it)) break;
       continue;
     }
-    grad_V.setZero();
-    double total = 0.0;
-
-    if (w_cd > 0.0 || w_cdrev > 0.0) {
-      timer.time("chamfer", [&] {
-        const SurfaceSamples gs = sample_surface(G, guide.F, cfg.guide_samples, rng);
-        chamfer.set_guide_points(gs.points);
-        const SurfaceSamples ms = sample_surface(V, F, cfg.mesh_samples, rng);
-        const ChamferValue cv = chamfer.evaluate(V, F, ms, {w_cd, w_cdrev}, &g);
-        log.terms["cd"] = cv.forward;
-        log.terms["cdrev"] = cv.reverse;
-        log.terms["skipped"] = cv.num_skipped;
-        total += w_cd * cv.forward + w_cdrev * cv.reverse;
-        grad_V += g;
-      });
-    }
-    if (cfg.weight("lap") > 0.0) {
-      timer.time("lap", [&] {
-        const double e = lap.evaluate(V, &g);
-        log.terms["lap"] = e;
-        total += cfg.weight("lap") * e;
-        grad_V += cfg.weight("lap") * g;
-      });
-    }
-    if (cfg.weight("triag") > 0.0) {
-      timer.time("triag", [&] {
-        const TriangleLossValue tv = triag.evaluate(V, &g);
-        log.terms["triag"] = tv.total();
-        log.terms["scale"] = tv.scale;
-        total += cfg.weight("triag") * tv.total();
-        grad_V += cfg.weight("triag") * g;
-      });
-    }
-    if (cfg.weight("open") > 0.0 && !loops.empty()) {
-      timer.time("open", [&] {
-        const double e = opening.evaluate(V, &g);
-        log.terms["open"] = e;
-        total += cfg.weight("open") * e;
-        grad_V += cfg.weight("open") * g;
-      });
-    }
-    if (cfg.weight("repel") > 0.0) {
-      timer.time("repel", [&] {
-        int pairs = 0;
-        const double e = repulsion.evaluate(V, &g, &pairs);
-        log.terms["repel"] = e;
-        total += cfg.weight("repel") * e;
-        grad_V += cfg.weight("repel") * g;
-      });
-    }
-    if (use_2d) {
-      timer.time("2d", [&] {
-        std::vector<TargetView> targets;
-        for (int k = 0; k < cfg.views; ++k) {
-          targets.push_back(bank[std::size_t(rng.next() % bank.size())]);
-        }
-        const double e = render_loss.value_and_grad(V, targets, &g);
-        log.terms["2d"] = e;
-        total += cfg.weight("2d") * e;
-        grad_V += cfg.weight("2d") * g;
-      });
-    }
-
-    if (use_sil) {
-      timer.time("sil", [&] {
-        const double e = render_loss.silhouette_loss(V, sil_camera, sil_mask, &g);
-        log.terms["sil"] = e;
-        total += cfg.weight("sil") * e;
-        grad_V += cfg.weight("sil") * g;
-      });
-    }
-
-    Eigen::RowVector3d grad_t;
-    Eigen::MatrixXd grad_P(P.rows(), 3);
-    timer.time("backward", [&] {
-      grad_P.topRows(3 * nF) = deformer.backward(grad_V, &grad_t);
-      grad_P.row(3 * nF) = grad_t;
-    });
-    if (cfg.weight("jac") > 0.0) {
-      Eigen::MatrixXd gj;
-      const double e = jacobian_identity_loss(P.topRows(3 * nF), deformer.areas(), &gj);
-      log.terms["jac"] = e;
-      total += cfg.weight("jac") * e;
-      grad_P.topRows(3 * nF) += cfg.weight("jac") * gj;
-    }
+    Eigen::MatrixXd grad_P;
+    LossLog terms;
+    const double total = objective.value_and_gradient(P, V, it, rng, &grad_P, terms);
+    log.terms = std::move(terms);
     log.total = total;
 
     if (!std::isfinite(total) || !finite(grad_P)) {
@@ -357,6 +301,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
 
   nlohmann::json t;
   for (const auto& [name, s] : timer.seconds) t[name] = s;
+  for (const auto& [name, s] : objective.seconds()) t[name] = s;
   t["total"] = seconds_since(t_start);
   result.timings = t;
   return result;

@@ -5,14 +5,19 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "gg/deform/deform_config.h"
+#include "gg/deform/jacobian_deformer.h"
+#include "gg/deform/objective.h"
 #include "gg/mesh/tri_mesh.h"
+#include "gg/render/camera.h"
 #include "gg/render/image_camera.h"
+#include "gg/render/mesh_renderer.h"
 
 #include <opencv2/core.hpp>
 
@@ -55,8 +60,31 @@ struct ImageFit {
 // InvalidInputError on unusable meshes and SolverError when the Poisson system cannot be factored.
 // With a non-empty `image` and a positive `sil` weight the deformed mesh is also rendered in the
 // image's orthographic camera and compared with the mask (L1 on antialiased alpha).
+// extra_terms: further LossTerms from the caller (e.g. an image-embedding loss built on a model
+// the deform module does not know), added to the objective after the built-in ones; their
+// weights are looked up by name in config.weights (a name without a weight there is inactive).
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
-                             const ImageFit& image = {});
+                             const ImageFit& image = {},
+                             std::vector<std::unique_ptr<LossTerm>> extra_terms = {});
+
+// The silhouette target of the `sil` term in the shared frame: the image's camera and its mask
+// (1 channel, values 0 or 1).
+struct SilhouetteTarget {
+  Camera camera;
+  RenderImage mask;
+};
+
+// The objective deform_to_guide optimises, over the deformer's template (already prepared and in
+// the shared frame) toward the guide G, GF (same frame). Terms, in evaluation order: chamfer
+// (cd, cdrev), lap, triag, open (only with openings), repel, 2d (only with a positive weight; its
+// bank of max(48, views) guide renders is drawn here from a stream seeded by config.seed), sil
+// (only with a target), jac. Weights from config.weights, cd and cdrev scaled by
+// chamfer_schedule. loops: the template's openings (closed boundary loops, ordered vertices).
+DeformObjective make_deform_objective(const JacobianDeformer& deformer,
+                                      const Eigen::Ref<const MatX3d>& G,
+                                      const Eigen::Ref<const MatX3i>& GF, const DeformConfig& config,
+                                      const std::vector<std::vector<int>>& loops,
+                                      const SilhouetteTarget* silhouette = nullptr);
 
 // The deformation schedule's Chamfer weight multiplier at iteration i (1 until cd_decay_start,
 // then linear to cd_decay_final at the last iteration).

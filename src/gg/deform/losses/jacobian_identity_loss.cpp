@@ -34,4 +34,10 @@ double jacobian_identity_loss(const Eigen::Ref<const Eigen::MatrixXd>& J,
   return e / total;
 }
 
+double JacobianIdentityLoss::unweighted(const LossState& state, MatX3d* grad, LossLog&) {
+  const double e = jacobian_identity_loss(state.J, areas_, grad ? &g_ : nullptr);
+  if (grad) *grad = g_;
+  return e;
+}
+
 }  // namespace gg

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -18,5 +19,20 @@ namespace gg {
 double jacobian_identity_loss(const Eigen::Ref<const Eigen::MatrixXd>& J,
                               const Eigen::Ref<const Eigen::VectorXd>& face_areas,
                               Eigen::MatrixXd* grad);
+
+// The same as a LossTerm named "jac" over the Jacobians (state.J), with the template's face areas
+// fixed at construction.
+class JacobianIdentityLoss : public WeightedLossTerm {
+ public:
+  explicit JacobianIdentityLoss(Eigen::VectorXd face_areas)
+      : WeightedLossTerm("jac", LossDomain::kJacobians), areas_(std::move(face_areas)) {}
+
+ protected:
+  double unweighted(const LossState& state, MatX3d* grad, LossLog& log) override;
+
+ private:
+  Eigen::VectorXd areas_;
+  Eigen::MatrixXd g_;
+};
 
 }  // namespace gg

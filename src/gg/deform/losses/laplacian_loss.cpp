@@ -9,39 +9,19 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/losses/loss_helpers.h"
+#include "gg/geometry/cotmatrix.h"
 
 namespace gg {
 namespace {
 
-// Half cotangent weights per unique edge (same order as unique_edges), from the template.
+// Cotangent weights (cot a_ij + cot b_ij)/2 per edge of E, from the template: the off-diagonal
+// entries of the (positive semidefinite) cotangent matrix, negated.
 std::vector<double> cotangent_weights(const Eigen::Ref<const MatX3d>& V,
                                       const Eigen::Ref<const MatX3i>& F,
                                       const Eigen::Matrix<int, Eigen::Dynamic, 2>& E) {
+  const Eigen::SparseMatrix<double> C = cotmatrix(V, F);
   std::vector<double> w(static_cast<std::size_t>(E.rows()), 0.0);
-  auto find_edge = [&](int a, int b) {
-    const int i = std::min(a, b), j = std::max(a, b);
-    // E is sorted lexicographically: binary search.
-    Eigen::Index lo = 0, hi = E.rows();
-    while (lo < hi) {
-      const Eigen::Index mid = (lo + hi) / 2;
-      if (E(mid, 0) < i || (E(mid, 0) == i && E(mid, 1) < j)) {
-        lo = mid + 1;
-      } else {
-        hi = mid;
-      }
-    }
-    return lo;
-  };
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int o = F(f, k), a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
-      if (a == b) continue;
-      const Eigen::RowVector3d u = V.row(a) - V.row(o), v = V.row(b) - V.row(o);
-      const double s = u.cross(v).norm();
-      if (!(s > 0.0)) continue;
-      w[static_cast<std::size_t>(find_edge(a, b))] += 0.5 * u.dot(v) / s;
-    }
-  }
+  for (Eigen::Index e = 0; e < E.rows(); ++e) w[static_cast<std::size_t>(e)] = -C.coeff(E(e, 0), E(e, 1));
   return w;
 }
 
@@ -49,7 +29,7 @@ std::vector<double> cotangent_weights(const Eigen::Ref<const MatX3d>& V,
 
 LaplacianLoss::LaplacianLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
                              const LaplacianLossOptions& options)
-    : V0_(V0), options_(options) {
+    : WeightedLossTerm("lap", LossDomain::kPositions), V0_(V0), options_(options) {
   const Eigen::Index nv = V0.rows();
   loss_detail::check_faces(F, nv, "laplacian_loss");
   const auto E = loss_detail::unique_edges(F);

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -26,7 +27,8 @@ struct LaplacianLossOptions {
   bool on_displacement = true;  // false: the classic variant on raw positions (X = V)
 };
 
-class LaplacianLoss {
+// A LossTerm named "lap" over positions.
+class LaplacianLoss : public WeightedLossTerm {
  public:
   // V0 #V by 3 template positions, F #F by 3 faces. Builds L once. Throws InvalidInputError on
   // out-of-range faces or a template without edges of positive length.
@@ -36,6 +38,9 @@ class LaplacianLoss {
   // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE/dV.
   double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad) const;
 
+  double unweighted(const LossState& state, MatX3d* grad, LossLog&) override {
+    return evaluate(state.V, grad);
+  }
   double mean_edge_length() const { return ebar_; }
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& laplacian() const { return L_; }
 

@@ -62,7 +62,8 @@ double opening_ratio(const Eigen::Ref<const MatX3d>& V, const std::vector<int>& 
 
 OpeningLoss::OpeningLoss(const Eigen::Ref<const MatX3d>& V0, std::vector<std::vector<int>> loops,
                          const OpeningLossOptions& options)
-    : num_vertices_(V0.rows()), loops_(std::move(loops)), options_(options) {
+    : WeightedLossTerm("open", LossDomain::kPositions),
+      num_vertices_(V0.rows()), loops_(std::move(loops)), options_(options) {
   r0_.resize(static_cast<Eigen::Index>(loops_.size()));
   for (std::size_t l = 0; l < loops_.size(); ++l) {
     const auto& loop = loops_[l];

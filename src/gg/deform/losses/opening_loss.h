@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -31,7 +32,8 @@ struct OpeningLossOptions {
 // area / perimeter^2 of one closed polygon (0 when the perimeter is 0).
 double opening_ratio(const Eigen::Ref<const MatX3d>& V, const std::vector<int>& loop);
 
-class OpeningLoss {
+// A LossTerm named "open" over positions.
+class OpeningLoss : public WeightedLossTerm {
  public:
   // V0 #V by 3 template positions; loops: ordered vertex cycles (the closing edge back to the
   // first vertex is implied). Throws InvalidInputError for a loop with fewer than 3 vertices, an
@@ -41,6 +43,10 @@ class OpeningLoss {
 
   // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE/dV.
   double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad) const;
+
+  double unweighted(const LossState& state, MatX3d* grad, LossLog&) override {
+    return evaluate(state.V, grad);
+  }
 
   // r/r0 of every loop at V (1 at the template), for reporting.
   Eigen::VectorXd relative_ratios(const Eigen::Ref<const MatX3d>& V) const;

@@ -12,7 +12,9 @@ namespace gg {
 
 RepulsionLoss::RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
                              const RepulsionLossOptions& options)
-    : V0_(V0), radius_(options.radius), rest_factor_(options.rest_factor) {
+    : WeightedLossTerm("repel", LossDomain::kPositions),
+      V0_(V0),
+      radius_(options.radius), rest_factor_(options.rest_factor) {
   if (V0.rows() == 0) throw InvalidInputError("repulsion loss: empty template");
   loss_detail::check_faces(F, V0.rows(), "repulsion loss");
   if (radius_ <= 0.0) {

@@ -11,6 +11,7 @@
 // everywhere: dE/dv_i = −(2/#V) Σ_j (1 − d_ij/r) (v_i − v_j) / (r d_ij).
 #pragma once
 
+#include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -20,7 +21,8 @@ struct RepulsionLossOptions {
   double rest_factor = 2.0;  // pairs closer than this many radii in the template are neighbours
 };
 
-class RepulsionLoss {
+// A LossTerm named "repel" over positions.
+class RepulsionLoss : public WeightedLossTerm {
  public:
   // V0 #V by 3 template positions, F #F by 3 (only used for the mean edge length). Throws
   // InvalidInputError on an empty template or a non-positive radius.
@@ -29,6 +31,9 @@ class RepulsionLoss {
   // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE/dV. `num_pairs` (when
   // not null) receives the number of repelled pairs.
   double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs = nullptr) const;
+  double unweighted(const LossState& state, MatX3d* grad, LossLog&) override {
+    return evaluate(state.V, grad);
+  }
   double radius() const { return radius_; }
 
  private:

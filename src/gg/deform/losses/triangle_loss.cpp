@@ -14,7 +14,9 @@ namespace gg {
 
 TriangleLoss::TriangleLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
                            const TriangleLossOptions& options)
-    : options_(options), num_vertices_(V0.rows()) {
+    : WeightedLossTerm("triag", LossDomain::kPositions),
+      options_(options),
+      num_vertices_(V0.rows()) {
   loss_detail::check_faces(F, V0.rows(), "triangle_loss");
   if (!(options.tau >= 0.0)) {
     throw InvalidInputError(fmt::format("triangle_loss: tau must be >= 0, got {}", options.tau));

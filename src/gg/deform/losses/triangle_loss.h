@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -41,7 +42,8 @@ struct TriangleLossValue {
   double total() const { return edge + area; }
 };
 
-class TriangleLoss {
+// A LossTerm named "triag" over positions (E_triag; the best-fit scale s* is logged as "scale").
+class TriangleLoss : public WeightedLossTerm {
  public:
   // V0 #V by 3 template positions, F #F by 3. Throws InvalidInputError on out-of-range faces or a
   // template with no edge of positive length or no face of positive area.
@@ -50,6 +52,11 @@ class TriangleLoss {
 
   // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE_triag/dV.
   TriangleLossValue evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad) const;
+  double unweighted(const LossState& state, MatX3d* grad, LossLog& log) override {
+    const TriangleLossValue v = evaluate(state.V, grad);
+    log["scale"] = v.scale;
+    return v.total();
+  }
 
  private:
   TriangleLossOptions options_;

@@ -1,0 +1,37 @@
+// The Chamfer term of the deformation objective: fresh surface samples on the guide and on the
+// deforming mesh at every evaluation (drawn from the run's random stream, guide first), then
+// ChamferLoss with the two directions weighted separately ("cd" mesh -> guide, "cdrev" guide ->
+// mesh; both follow the Chamfer schedule when the objective's weights carry one).
+#pragma once
+
+#include "gg/deform/loss_term.h"
+#include "gg/deform/losses/chamfer_loss.h"
+
+namespace gg {
+
+struct ChamferTermOptions {
+  int mesh_samples = 8000;
+  int guide_samples = 8000;
+};
+
+// A LossTerm named "chamfer" over positions with the weights "cd" and "cdrev"; logs both
+// unweighted directions and "skipped" (guide samples left out by the opening protection).
+class ChamferTerm : public LossTerm {
+ public:
+  // G, GF: the guide mesh (copied) in the frame of the positions; F: the deforming mesh's faces.
+  // protected_faces: see ChamferLoss::set_protected_faces (empty = no protection).
+  ChamferTerm(const Eigen::Ref<const MatX3d>& G, const Eigen::Ref<const MatX3i>& GF,
+              const Eigen::Ref<const MatX3i>& F, const ChamferTermOptions& options = {},
+              std::vector<bool> protected_faces = {});
+
+  // Needs state.rng (InvalidInputError otherwise).
+  double value_and_gradient(const LossState& state, MatX3d* grad, LossLog& log) override;
+
+ private:
+  MatX3d G_;
+  MatX3i GF_, F_;
+  ChamferTermOptions options_;
+  ChamferLoss chamfer_;
+};
+
+}  // namespace gg
