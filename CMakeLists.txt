@@ -33,6 +33,9 @@ add_library(gg_cholmod INTERFACE)
 target_include_directories(gg_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(gg_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httplib-dev
+
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
@@ -73,11 +76,14 @@ gg_module(guide DEPS gg_geometry gg_io)
 gg_module(texture DEPS gg_render gg_io)
 gg_module(eval DEPS gg_deform gg_render gg_io)
 gg_module(pipeline DEPS gg_eval gg_guide gg_texture gg_deform)
+gg_module(serve DEPS gg_pipeline PkgConfig::HTTPLIB)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(garmentgen PRIVATE gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+target_link_libraries(garmentgen PRIVATE gg_serve gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+
+include(web/studio/studio.cmake)
 
 if(GG_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libcpp-httplib-dev chromium
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
 # node/npm is on the PATH already.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)
@@ -23,8 +23,8 @@ deps:
 	  SUDO=$$( [ "$$(id -u)" -eq 0 ] || echo sudo ); \
 	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
 	fi
-	@if [ ! -x tools/node_modules/.bin/gltf-validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then \
-	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install of gltf-validator failed; GLB validation tests will be skipped"; \
+	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
+	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install in tools/ failed; GLB validation tests will be skipped and the studio browser test will fail"; \
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt:

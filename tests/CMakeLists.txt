@@ -34,3 +34,14 @@ if(cli_srcs)
   add_dependencies(gg_test_cli garmentgen)
   gtest_discover_tests(gg_test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
+gg_test_module(serve)
+if(TARGET gg_test_serve)
+  target_compile_definitions(gg_test_serve PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+  add_dependencies(gg_test_serve garmentgen)
+endif()
+# The studio page in a real browser (Playwright + Debian chromium, see tests/serve/studio_browser.mjs).
+# It fails, never skips, when node, chromium or playwright-core are missing.
+add_test(NAME studio_browser
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
+          ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
+set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 150)

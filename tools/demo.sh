@@ -23,3 +23,6 @@ echo "  generate/report.html         the generated garment: picture, mask, guide
 echo "  generate/garment.obj, .glb   the garment (template layout, picture frame: see report.json image_camera)"
 echo "  deform/                      T-shirt template deformed toward guide.obj (renders/, loss.svg, report.json)"
 echo "  inspect.txt, compare.txt     summaries"
+echo
+echo "Try the studio (a local web app: drop a picture, watch it optimise, pull the garment around):"
+echo "  $cli serve --workspace $out/studio      # then open http://127.0.0.1:8080/"

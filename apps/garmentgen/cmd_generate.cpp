@@ -1,19 +1,93 @@
+#include <chrono>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
 #include "deform_options.h"
+#include "gg/core/atomic_file.h"
+#include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/io/image_io.h"
 #include "gg/pipeline/example_image.h"
 #include "gg/pipeline/generate.h"
+#include "gg/render/pictures.h"
 
 namespace gg::cli {
+namespace {
+
+// Machine-readable progress for programs that run generate (the studio): one JSON object per line
+// appended to a file, and a small front render of the deforming garment rewritten every few seconds.
+class ProgressWriter {
+ public:
+  ProgressWriter(const std::string& json_path, std::string preview_path)
+      : preview_path_(std::move(preview_path)) {
+    if (!json_path.empty()) {
+      file_ = std::fopen(json_path.c_str(), "a");
+      if (!file_) throw IoError(json_path + ": cannot open for writing");
+    }
+  }
+  ~ProgressWriter() {
+    if (file_) std::fclose(file_);
+  }
+  ProgressWriter(const ProgressWriter&) = delete;
+  ProgressWriter& operator=(const ProgressWriter&) = delete;
+
+  void operator()(const GenerateProgress& p) {
+    using Clock = std::chrono::steady_clock;
+    const auto now = Clock::now();
+    const bool iteration = p.iteration >= 0;
+    if (!preview_path_.empty() && iteration && p.V && p.F &&
+        (!previewed_ || now - last_preview_ > std::chrono::seconds(2))) {
+      last_preview_ = now;
+      previewed_ = true;
+      PictureOptions po;
+      po.size = 256;
+      const std::vector<cv::Mat> views = render_turntable(*p.V, *p.F, 1, po);
+      write_atomically(preview_path_, [&](const std::filesystem::path& tmp) {
+        write_png(views.front(), tmp);
+      });
+      ++previews_;
+    }
+    if (!file_) return;
+    // Iterations at most 5 per second (and the last one); stage changes always.
+    const bool last = iteration && p.iteration == p.iterations;
+    if (iteration && !last && now - last_line_ < std::chrono::milliseconds(200)) return;
+    last_line_ = now;
+    nlohmann::json j;
+    j["stage"] = p.stage;
+    j["progress"] = p.fraction;
+    if (iteration) {
+      j["iteration"] = p.iteration;
+      j["iterations"] = p.iterations;
+    }
+    if (p.log) {
+      j["total"] = p.log->total;
+      j["terms"] = p.log->terms;
+    }
+    if (previews_ > 0) j["previews"] = previews_;
+    const std::string line = j.dump() + "\n";
+    std::fwrite(line.data(), 1, line.size(), file_);
+    std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string preview_path_;
+  std::chrono::steady_clock::time_point last_line_{}, last_preview_{};
+  bool previewed_ = false;
+  int previews_ = 0;
+};
+
+}  // namespace
 
 void register_generate(CLI::App& app) {
   struct Args {
     GenerateOptions o;
-    std::string image, mask, guide, out;
+    std::string image, mask, guide, out, progress_json, preview;
     DeformCliOptions deform;
   };
   auto a = std::make_shared<Args>();
@@ -41,6 +115,10 @@ void register_generate(CLI::App& app) {
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
   cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--progress-json", a->progress_json,
+                  "Append machine-readable progress to this file (one JSON object per line)");
+  cmd->add_option("--preview", a->preview,
+                  "Rewrite this PNG with a front render of the deforming garment every 2 s");
   a->deform.add_to(cmd);
   cmd->callback([a] {
     GenerateOptions o = a->o;
@@ -49,6 +127,11 @@ void register_generate(CLI::App& app) {
     o.guide = a->guide;
     o.out = a->out;
     o.deform = a->deform.resolve(GenerateOptions::default_generate_config());
+    std::shared_ptr<ProgressWriter> progress;
+    if (!a->progress_json.empty() || !a->preview.empty()) {
+      progress = std::make_shared<ProgressWriter>(a->progress_json, a->preview);
+      o.on_progress = [progress](const GenerateProgress& p) { (*progress)(p); };
+    }
     generate_garment(o);
     info("generate: results in {} (open report.html)", a->out);
   });

@@ -109,7 +109,7 @@ double chamfer_schedule(const DeformConfig& c, int i) {
 }
 
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
-                             const ImageFit& image) {
+                             const ImageFit& image, const IterationCallback& on_iteration) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;
@@ -340,6 +340,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     result.iterations_run = it + 1;
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
+    if (on_iteration) on_iteration(log, V, F);
   }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {

@@ -4,6 +4,7 @@
 // vertices, UVs and faces keep their layout; only positions change.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -50,13 +51,20 @@ struct ImageFit {
   bool empty() const { return mask.empty(); }
 };
 
+// Called after every accepted iteration with its log and the current positions of the welded working
+// mesh in the shared frame (#W by 3) and its faces (#F by 3). For progress displays; it must not
+// keep the references.
+using IterationCallback =
+    std::function<void(const IterationLog& log, const MatX3d& V, const MatX3i& F)>;
+
 // Deforms `templ` toward `guide` (both in any frame: each is normalised to the shared frame, and
 // the result is mapped back to the guide's). Shows progress unless --quiet. Throws
 // InvalidInputError on unusable meshes and SolverError when the Poisson system cannot be factored.
 // With a non-empty `image` and a positive `sil` weight the deformed mesh is also rendered in the
 // image's orthographic camera and compared with the mask (L1 on antialiased alpha).
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
-                             const ImageFit& image = {});
+                             const ImageFit& image = {},
+                             const IterationCallback& on_iteration = {});
 
 // The deformation schedule's Chamfer weight multiplier at iteration i (1 until cd_decay_start,
 // then linear to cd_decay_final at the last iteration).

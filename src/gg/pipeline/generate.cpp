@@ -152,7 +152,12 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   nlohmann::json report;
   std::vector<std::string> warnings;
 
+  // Fractions of the whole run at which each stage starts (the deformation dominates).
+  auto stage_started = [&](const char* stage, double fraction) {
+    if (o.on_progress) o.on_progress({.stage = stage, .fraction = fraction});
+  };
   // 1. Image and mask.
+  stage_started("mask", 0.0);
   const GarmentImage image = load_garment_image(o.image);
   SegmentResult seg;
   if (!o.mask.empty()) {
@@ -168,6 +173,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   info("generate: mask by {} ({} x {} px)", seg.method, seg.mask.cols, seg.mask.rows);
 
   // 2. Template.
+  stage_started("template", 0.04);
   TriMesh templ;
   std::string template_name = o.template_spec;
   if (o.template_spec == "auto") {
@@ -188,6 +194,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   StagingDir stage(o.out);
 
   // 3. Guide mesh.
+  stage_started("guide", 0.08);
   TriMesh guide;
   PixelFromXy A;
   std::string guide_source;
@@ -238,7 +245,21 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   const double f = std::min(1.0, double(o.silhouette_side) / std::max(seg.mask.cols, seg.mask.rows));
   cv::resize(seg.mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
   fit.pixel_from_xy = scale_pixel_from_xy(A, f);
-  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit);
+  stage_started("deform", 0.12);
+  IterationCallback on_iteration;
+  if (o.on_progress) {
+    on_iteration = [&](const IterationLog& log, const MatX3d& V, const MatX3i& F) {
+      const int n = std::max(1, o.deform.iterations);
+      o.on_progress({.stage = "deform",
+                     .fraction = 0.12 + 0.73 * double(log.iteration + 1) / n,
+                     .iteration = log.iteration + 1,
+                     .iterations = n,
+                     .log = &log,
+                     .V = &V,
+                     .F = &F});
+    };
+  }
+  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit, on_iteration);
 
   // 5. Export into the staging directory, then move it into place.
   nlohmann::json extra;
@@ -265,6 +286,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     fit_report["silhouette_iou"] = mask_iou(placed, seg.mask > 127);
   }
   if (o.texture_size > 0 && garment.has_uvs()) {
+    stage_started("texture", 0.85);
     TextureInputs ti;
     if (!o.back_image.empty()) {
       GarmentImage back = load_garment_image(o.back_image);
@@ -295,6 +317,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   } else {
     write_glb(garment, stage.path() / "garment.glb");
   }
+  stage_started("export", 0.95);
   {
     // The report on disk gets the sections computed after the deformation outputs.
     nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
@@ -312,6 +335,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
       nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
   write_text_file(stage.path() / "report.html", report_html(written));
   stage.commit(o.out);
+  stage_started("done", 1.0);
   for (const auto& w : warnings) warn("{}", w);
   return written;
 }

@@ -3,13 +3,28 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "gg/deform/deform.h"
 #include "gg/deform/deform_config.h"
 
 namespace gg {
+
+// One progress report of generate, for machine-readable progress (the studio's job runner): the
+// stage that starts or runs, the fraction of the whole run done (0..1), and during the deformation
+// the iteration, its loss terms and the working mesh (shared frame, see IterationCallback).
+struct GenerateProgress {
+  std::string stage;  // mask, template, guide, deform, texture, export, done
+  double fraction = 0.0;
+  int iteration = -1;  // 1-based during "deform", -1 otherwise
+  int iterations = 0;
+  const IterationLog* log = nullptr;  // during "deform"
+  const MatX3d* V = nullptr;          // during "deform"
+  const MatX3i* F = nullptr;          // during "deform"
+};
 
 struct GenerateOptions {
   std::filesystem::path image;
@@ -29,6 +44,8 @@ struct GenerateOptions {
   std::string prompt = "a garment";
   DeformConfig deform = default_generate_config();
   std::filesystem::path out;
+  // Called at the start of every stage and after every deformation iteration (optional).
+  std::function<void(const GenerateProgress&)> on_progress;
 
   static DeformConfig default_generate_config();
 };
