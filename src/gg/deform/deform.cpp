@@ -157,7 +157,7 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
 }
 
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
-                             const ImageFit& image,
+                             const ImageFit& image, const IterationCallback& on_iteration,
                              std::vector<std::unique_ptr<LossTerm>> extra_terms) {
   validate(templ, "template");
   validate(guide, "guide");
@@ -284,6 +284,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     result.iterations_run = it + 1;
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
+    if (on_iteration) on_iteration(log, V, F);
   }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {

@@ -4,6 +4,7 @@
 // vertices, UVs and faces keep their layout; only positions change.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -55,6 +56,12 @@ struct ImageFit {
   bool empty() const { return mask.empty(); }
 };
 
+// Called after every accepted iteration with its log and the current positions of the welded working
+// mesh in the shared frame (#W by 3) and its faces (#F by 3). For progress displays; it must not
+// keep the references.
+using IterationCallback =
+    std::function<void(const IterationLog& log, const MatX3d& V, const MatX3i& F)>;
+
 // Deforms `templ` toward `guide` (both in any frame: each is normalised to the shared frame, and
 // the result is mapped back to the guide's). Shows progress unless --quiet. Throws
 // InvalidInputError on unusable meshes and SolverError when the Poisson system cannot be factored.
@@ -65,6 +72,7 @@ struct ImageFit {
 // weights are looked up by name in config.weights (a name without a weight there is inactive).
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
                              const ImageFit& image = {},
+                             const IterationCallback& on_iteration = {},
                              std::vector<std::unique_ptr<LossTerm>> extra_terms = {});
 
 // The silhouette target of the `sil` term in the shared frame: the image's camera and its mask
