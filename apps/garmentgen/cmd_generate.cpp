@@ -20,7 +20,13 @@ void register_generate(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "generate", "Image (+ template) -> simulation-ready 3D garment in the image's frame");
   cmd->add_option("--image", a->image, "Garment picture (PNG/JPEG; alpha used as mask)")->required();
-  cmd->add_option("--mask", a->mask, "Garment mask image (> 127 inside)");
+  auto* m = cmd->add_option("--mask", a->mask, "Garment mask image (> 127 inside)");
+  cmd->add_option("--mask-cmd", a->o.mask_cmd,
+                  "External segmenter writing a mask PNG, e.g. \"rembg i {image} {out}\" (run "
+                  "without a shell)")
+      ->excludes(m);
+  cmd->add_option("--mask-timeout", a->o.mask_timeout_s, "Seconds before --mask-cmd is killed")
+      ->capture_default_str();
   cmd->add_flag("--sketch", a->o.sketch, "The image is a line drawing");
   cmd->add_option("--template", a->o.template_spec,
                   "Built-in template (tshirt, tank-top, dress, skirt, trousers), a mesh file, or auto")

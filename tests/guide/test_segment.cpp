@@ -64,8 +64,10 @@ TEST(Segment, KeyingOnWhiteMatchesTheShape) {
   const auto img = picture(shirt_photo(size, {255, 255, 255}, {40, 60, 200}));
   const auto r = segment_garment(img);
   expect_binary(r.mask, size);
-  EXPECT_EQ(r.method, "keying+grabcut");
+  EXPECT_NE(r.method.find("keying"), std::string::npos) << r.method;
+  EXPECT_TRUE(r.method.ends_with("+grabcut")) << r.method;
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  EXPECT_GT(r.confidence, 0.8);
   const double iou = mask_iou(r.mask, reference_mask(tshirt_polygon(640, 800), size));
   RecordProperty("iou", std::to_string(iou));
   EXPECT_GE(iou, 0.95) << iou;
@@ -76,7 +78,8 @@ TEST(Segment, IsDeterministic) {
   const auto a = segment_garment(img);
   cv::theRNG().state = 12345;  // what ran before must not matter
   const auto b = segment_garment(img);
-  EXPECT_EQ(a.method, "keying+grabcut");
+  EXPECT_TRUE(a.method.ends_with("keying+grabcut")) << a.method;
+  EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(cv::countNonZero(a.mask ^ b.mask), 0);
 }
 
@@ -92,7 +95,7 @@ TEST(Segment, KeyingOnGrayWithNoiseMatchesTheShape) {
   SegmentOptions plain;
   plain.grabcut = false;
   const auto k = segment_garment(img, plain);
-  EXPECT_EQ(k.method, "keying");
+  EXPECT_TRUE(k.method.ends_with("keying")) << k.method;
   const double iou_k = mask_iou(k.mask, reference_mask(tshirt_polygon(480, 400), size));
   RecordProperty("iou_k", std::to_string(iou_k));
   EXPECT_GE(iou_k, 0.95) << iou_k;

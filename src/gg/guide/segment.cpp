@@ -101,80 +101,314 @@ cv::Mat ellipse_kernel(int diameter) {
   return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(diameter, diameter));
 }
 
-// Plain-background keying at work resolution; returns the cleaned foreground mask.
-cv::Mat key_background(const cv::Mat& small_bgr, std::vector<std::string>& warnings) {
+// The background as a smooth colour field: affine in (x, y) per Lab channel, fitted to the border
+// ring by least squares with outliers (garment pixels on the border) rejected, so a studio
+// gradient is background everywhere, not just at the mean colour. Affine, not quadratic: the
+// interior is only seen through the border, and an affine field never leaves the range it takes
+// there, where a quadratic can bulge in the middle.
+struct BackgroundModel {
+  cv::Mat lab;           // CV_32FC3, the model's colour at every pixel
+  float spread = 0.0f;   // robust spread (1.4826 MAD) of the border's distances to the model
+  float median = 0.0f;   // median border distance
+  double inlier_fraction = 1.0;
+};
+
+BackgroundModel fit_background(const cv::Mat& lab, int ring) {
+  const int w = std::max(1, std::min({ring, lab.rows / 2, lab.cols / 2}));
+  std::vector<cv::Point> pts;
+  for (int y = 0; y < lab.rows; ++y) {
+    const bool full_row = y < w || y >= lab.rows - w;
+    for (int x = 0; x < lab.cols; ++x) {
+      if (full_row || x < w || x >= lab.cols - w) pts.emplace_back(x, y);
+    }
+  }
+  constexpr int kTerms = 3;
+  const double sx = 2.0 / std::max(1, lab.cols - 1), sy = 2.0 / std::max(1, lab.rows - 1);
+  auto features = [&](double x, double y, double* f) {
+    const double u = x * sx - 1.0, v = y * sy - 1.0;
+    f[0] = 1.0; f[1] = u; f[2] = v;
+  };
+  std::vector<char> use(pts.size(), 1);
+  cv::Mat coef(kTerms, 3, CV_64F, cv::Scalar(0));
+  std::vector<float> dist(pts.size());
+  float med_d = 0.0f, mad = 0.0f;
+  for (int round = 0; round < 4; ++round) {
+    int n = 0;
+    for (char u : use) n += u;
+    if (n < 12) break;
+    cv::Mat A(n, kTerms, CV_64F), B(n, 3, CV_64F);
+    int row = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!use[i]) continue;
+      features(pts[i].x, pts[i].y, A.ptr<double>(row));
+      const cv::Vec3f c = lab.at<cv::Vec3f>(pts[i]);
+      for (int k = 0; k < 3; ++k) B.at<double>(row, k) = c[k];
+      ++row;
+    }
+    if (round == 0) {
+      // Start from the median colour: a least-squares fit to every border pixel would lean toward
+      // garment pixels on the border before they can be rejected.
+      coef.setTo(0);
+      std::vector<float> chan(static_cast<size_t>(n));
+      for (int k = 0; k < 3; ++k) {
+        for (int i = 0; i < n; ++i) chan[static_cast<size_t>(i)] = static_cast<float>(B.at<double>(i, k));
+        coef.at<double>(0, k) = median_of(chan);
+      }
+    } else {
+      cv::solve(A, B, coef, cv::DECOMP_SVD);
+    }
+    for (size_t i = 0; i < pts.size(); ++i) {
+      double f[kTerms];
+      features(pts[i].x, pts[i].y, f);
+      const cv::Vec3f c = lab.at<cv::Vec3f>(pts[i]);
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double m = 0.0;
+        for (int j = 0; j < kTerms; ++j) m += f[j] * coef.at<double>(j, k);
+        d2 += (c[k] - m) * (c[k] - m);
+      }
+      dist[i] = static_cast<float>(std::sqrt(d2));
+    }
+    med_d = median_of(dist);
+    std::vector<float> dev(dist.size());
+    for (size_t i = 0; i < dist.size(); ++i) dev[i] = std::abs(dist[i] - med_d);
+    mad = median_of(dev);
+    const float cut = std::max(med_d + 4.0f * 1.4826f * mad, 6.0f);
+    for (size_t i = 0; i < pts.size(); ++i) use[i] = dist[i] <= cut ? 1 : 0;
+  }
+  BackgroundModel m;
+  m.lab.create(lab.size(), CV_32FC3);
+  for (int y = 0; y < lab.rows; ++y) {
+    cv::Vec3f* row = m.lab.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < lab.cols; ++x) {
+      double f[kTerms];
+      features(x, y, f);
+      for (int k = 0; k < 3; ++k) {
+        double v = 0.0;
+        for (int j = 0; j < kTerms; ++j) v += f[j] * coef.at<double>(j, k);
+        row[x][k] = static_cast<float>(v);
+      }
+    }
+  }
+  m.median = med_d;
+  m.spread = 1.4826f * mad;
+  return m;
+}
+
+// The result of keying at work resolution: the background-likeness of every pixel and the strong
+// edges, shared by the keyed candidates.
+struct KeyingMaps {
+  cv::Mat bg_like;      // colour within the threshold of the background model
+  cv::Mat shadow_like;  // darker than the model with the model's chroma (a cast shadow)
+  cv::Mat edges;        // strong intensity/colour edges (Canny), dilated by one pixel
+  double threshold = 0.0;
+};
+
+KeyingMaps keying_maps(const cv::Mat& small_bgr, std::vector<std::string>& warnings) {
   cv::Mat blurred, f, lab;
   cv::GaussianBlur(small_bgr, blurred, cv::Size(3, 3), 0.0);
   blurred.convertTo(f, CV_32F, 1.0 / 255.0);
   cv::cvtColor(f, lab, cv::COLOR_BGR2Lab);
 
   const int ring = std::max(2, static_cast<int>(std::lround(0.01 * std::max(lab.cols, lab.rows))));
-  const std::vector<cv::Vec3f> border = border_pixels<cv::Vec3f>(lab, ring);
-  std::vector<float> chan(border.size());
-  cv::Vec3f med;
-  for (int c = 0; c < 3; ++c) {
-    for (size_t i = 0; i < border.size(); ++i) chan[i] = border[i][c];
-    med[c] = median_of(chan);
-  }
-  std::vector<float> dist(border.size());
-  for (size_t i = 0; i < border.size(); ++i) dist[i] = static_cast<float>(cv::norm(border[i] - med));
-  const float med_d = median_of(dist);
-  std::vector<float> dev(dist.size());
-  for (size_t i = 0; i < dist.size(); ++i) dev[i] = std::abs(dist[i] - med_d);
-  const float mad = median_of(dev);
-  // Distance (Delta E) beyond which a pixel is not background: a floor for clean renders, wider
-  // for noisy or shaded backgrounds, capped so a busy border does not swallow the garment.
-  const float threshold = std::clamp(med_d + 6.0f * 1.4826f * mad, 10.0f, 30.0f);
+  const BackgroundModel bg = fit_background(lab, ring);
+  // Distance (Delta E) beyond which a pixel is not background: a floor a little above JPEG noise
+  // (a light grey garment on white is Delta E 8-10 away), wider for noisy backgrounds, capped so
+  // a busy border does not swallow the garment.
+  const float threshold = std::clamp(bg.median + 6.0f * bg.spread, 4.0f, 30.0f);
+  const float chroma_threshold = std::max(threshold, 6.0f);
 
-  size_t inliers = 0;
-  for (float d : dist) inliers += d <= threshold ? 1 : 0;
-  const double inlier_fraction = border.empty() ? 1.0 : double(inliers) / double(border.size());
+  KeyingMaps maps;
+  maps.threshold = threshold;
+  maps.bg_like.create(lab.size(), CV_8U);
+  maps.shadow_like.create(lab.size(), CV_8U);
+  size_t border_total = 0, border_in = 0;
+  const float t2 = threshold * threshold;
+  for (int y = 0; y < lab.rows; ++y) {
+    const cv::Vec3f* row = lab.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* model = bg.lab.ptr<cv::Vec3f>(y);
+    unsigned char* out = maps.bg_like.ptr<unsigned char>(y);
+    unsigned char* sh = maps.shadow_like.ptr<unsigned char>(y);
+    const bool border_row = y < ring || y >= lab.rows - ring;
+    for (int x = 0; x < lab.cols; ++x) {
+      const cv::Vec3f d = row[x] - model[x];
+      out[x] = d.dot(d) <= t2 ? 255 : 0;
+      const float chroma = std::sqrt(d[1] * d[1] + d[2] * d[2]);
+      // A shadow darkens by up to ~45% of L* and keeps the hue.
+      sh[x] = (d[0] < 0.0f && d[0] > -0.45f * model[x][0] && chroma <= chroma_threshold) ? 255 : 0;
+      if (border_row || x < ring || x >= lab.cols - ring) {
+        ++border_total;
+        border_in += out[x] ? 1 : 0;
+      }
+    }
+  }
+  const double inlier_fraction = border_total ? double(border_in) / double(border_total) : 1.0;
   if (inlier_fraction < 0.6) {
     warnings.push_back(fmt::format(
         "the image border is not a plain colour (only {:.0f}% of its pixels match the background); "
         "the segmentation may be wrong, consider --mask",
         100.0 * inlier_fraction));
   }
-
-  cv::Mat bg_like(lab.size(), CV_8U);
-  const float t2 = threshold * threshold;
-  for (int y = 0; y < lab.rows; ++y) {
-    const cv::Vec3f* row = lab.ptr<cv::Vec3f>(y);
-    unsigned char* out = bg_like.ptr<unsigned char>(y);
-    for (int x = 0; x < lab.cols; ++x) {
-      const cv::Vec3f d = row[x] - med;
-      out[x] = d.dot(d) <= t2 ? 255 : 0;
-    }
-  }
-  cv::Mat background = reached_from_border(bg_like);
-  cv::Mat fg = (background == 0);
-  cv::morphologyEx(fg, fg, cv::MORPH_OPEN, ellipse_kernel(3));
-  return clean_mask(fg);
+  // Strong edges: a garment's outline is a step, a cast shadow or a backdrop gradient a ramp.
+  cv::Mat gray;
+  cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
+  cv::Canny(gray, maps.edges, 45.0, 90.0, 3, true);
+  cv::dilate(maps.edges, maps.edges, ellipse_kernel(3));
+  return maps;
 }
 
-// GrabCut initialised from `keyed`: definite foreground in the eroded core, definite background
-// beyond the dilated mask, probable labels in the bands on either side of the keyed edge.
+cv::Mat foreground_from_background(const cv::Mat& passable) {
+  cv::Mat background = reached_from_border(passable);
+  cv::Mat fg = (background == 0);
+  cv::morphologyEx(fg, fg, cv::MORPH_OPEN, ellipse_kernel(3));
+  return fg;
+}
+
+// The boundary pixels of `mask` (inner 1-pixel ring).
+cv::Mat boundary_of(const cv::Mat& mask) {
+  cv::Mat eroded;
+  cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat b = mask & ~eroded;
+  return b;
+}
+
+double perimeter_of(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  double p = 0.0;
+  for (const auto& c : contours) p += cv::arcLength(c, true);
+  return p;
+}
+
+cv::Mat convex_hull_mask(const cv::Mat& mask) {
+  std::vector<cv::Point> pts;
+  cv::findNonZero(mask, pts);
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8U);
+  if (pts.size() < 3) return out;
+  std::vector<cv::Point> hull;
+  cv::convexHull(pts, hull);
+  cv::fillConvexPoly(out, hull, cv::Scalar(255));
+  return out;
+}
+
+// Shape measurements of a candidate mask.
+struct MaskShape {
+  double compactness = 0.0;    // hull perimeter / perimeter, 1 for a convex shape, ~0.3 for a comb
+  double edge_support = 0.0;   // fraction of boundary pixels on a strong edge
+  double largest_fraction = 1.0;  // largest component's share of the foreground before cleaning
+};
+
+MaskShape measure(const cv::Mat& raw, const cv::Mat& mask, const cv::Mat& edges) {
+  MaskShape s;
+  const double p = perimeter_of(mask);
+  s.compactness = p > 0 ? std::min(1.0, perimeter_of(convex_hull_mask(mask)) / p) : 0.0;
+  const cv::Mat b = boundary_of(mask);
+  const int nb = cv::countNonZero(b);
+  s.edge_support = nb > 0 ? double(cv::countNonZero(b & edges)) / nb : 0.0;
+  const int total = cv::countNonZero(raw);
+  s.largest_fraction = total > 0 ? double(cv::countNonZero(largest_component(raw))) / total : 1.0;
+  return s;
+}
+
+// The share of the largest component in the significant (>= 0.5% of the image) components of
+// `raw`: 1 for one garment, lower for a garment the keying broke into pieces.
+double largest_share(const cv::Mat& raw) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(raw, labels, stats, centroids, 8, CV_32S);
+  const int min_area = std::max(1, static_cast<int>(0.005 * double(raw.total())));
+  int largest = 0;
+  long total = 0;
+  for (int i = 1; i < n; ++i) {
+    const int a = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (a < min_area) continue;
+    total += a;
+    largest = std::max(largest, a);
+  }
+  return total > 0 ? double(largest) / double(total) : 1.0;
+}
+
+// Number of separate gaps (teeth) that a closing with radius r fills into `mask`, counting gaps of
+// at least 0.02% of the image.
+int count_teeth(const cv::Mat& mask, int r) {
+  cv::Mat closed;
+  cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, ellipse_kernel(2 * r + 1));
+  cv::Mat gaps = fill_holes(closed) & ~mask;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(gaps, labels, stats, centroids, 8, CV_32S);
+  const int min_area = std::max(4, static_cast<int>(0.0002 * double(mask.total())));
+  int teeth = 0;
+  for (int i = 1; i < n; ++i) teeth += stats.at<int>(i, cv::CC_STAT_AREA) >= min_area ? 1 : 0;
+  return teeth;
+}
+
+struct Candidate {
+  std::string name;
+  cv::Mat mask;
+  MaskShape shape;
+  double score = 0.0;
+  int closing_radius = 0;
+};
+
+// A keyed mask, checked for being comb-like (many narrow background teeth cut into it: stripes of
+// the background's colour reaching the outline) or fragmented; either is repaired by the smallest
+// morphological closing, from a geometric series, after which the mask is one piece and compact.
+Candidate make_candidate(std::string name, const cv::Mat& raw, const cv::Mat& edges) {
+  Candidate c;
+  c.name = std::move(name);
+  c.mask = clean_mask(raw);
+  c.shape = measure(raw, c.mask, edges);
+  const int side = std::max(raw.cols, raw.rows);
+  const bool fragmented = largest_share(raw) < 0.9;
+  const bool comb = c.shape.compactness < 0.6 || count_teeth(c.mask, std::max(2, side / 60)) >= 6;
+  if (comb || fragmented) {
+    for (double frac : {0.01, 0.02, 0.03, 0.045, 0.065}) {
+      const int r = std::max(2, static_cast<int>(std::lround(frac * side)));
+      cv::Mat closed;
+      cv::morphologyEx(raw, closed, cv::MORPH_CLOSE, ellipse_kernel(2 * r + 1));
+      const bool one_piece = largest_share(closed) >= 0.97;
+      cv::Mat cleaned = clean_mask(closed);
+      c.mask = cleaned;
+      c.closing_radius = r;
+      c.shape = measure(closed, cleaned, edges);
+      if (one_piece && c.shape.compactness >= 0.6 && count_teeth(cleaned, std::max(2, side / 60)) < 6) break;
+    }
+    c.name += "+closing";
+  }
+  // A good mask is compact and its outline sits on the picture's edges.
+  c.score = c.shape.edge_support * c.shape.compactness;
+  return c;
+}
+
+// GrabCut initialised from `keyed`: definite background outside the keyed rectangle (the mask's
+// bounding box grown by a band), probable background inside it, probable foreground inside the
+// keyed mask's convex hull within a band of the mask, definite foreground in the eroded core.
 cv::Mat refine_grabcut(const cv::Mat& small_bgr, const cv::Mat& keyed) {
   const int side = std::max(keyed.cols, keyed.rows);
   const int band = std::max(2, static_cast<int>(std::lround(0.02 * side)));
   cv::Mat eroded, dilated;
   cv::erode(keyed, eroded, ellipse_kernel(2 * band + 1));
   cv::dilate(keyed, dilated, ellipse_kernel(2 * band + 1));
+  const cv::Rect full(0, 0, keyed.cols, keyed.rows);
+  cv::Rect rect = cv::boundingRect(keyed);
+  rect = cv::Rect(rect.x - band, rect.y - band, rect.width + 2 * band, rect.height + 2 * band) & full;
+  const cv::Mat hull = convex_hull_mask(keyed);
+  cv::Mat hull_band;
+  cv::dilate(hull, hull_band, ellipse_kernel(2 * band + 1));
+  cv::Mat in_rect = cv::Mat::zeros(keyed.size(), CV_8U);
+  in_rect(rect).setTo(255);
   cv::Mat gc(keyed.size(), CV_8U, cv::Scalar(cv::GC_BGD));
-  gc.setTo(cv::GC_PR_BGD, dilated);
-  gc.setTo(cv::GC_PR_FGD, keyed);
+  gc.setTo(cv::GC_PR_BGD, in_rect & hull_band);
+  gc.setTo(cv::GC_PR_FGD, hull & dilated);
   gc.setTo(cv::GC_FGD, eroded);
   // Only the neighbourhood of the garment matters; far background adds cost, not information.
-  const cv::Rect full(0, 0, keyed.cols, keyed.rows);
-  cv::Rect roi = cv::boundingRect(dilated);
-  roi = cv::Rect(roi.x - band, roi.y - band, roi.width + 2 * band, roi.height + 2 * band) & full;
+  cv::Rect roi(rect.x - band, rect.y - band, rect.width + 2 * band, rect.height + 2 * band);
+  roi &= full;
   cv::Mat gc_roi = gc(roi);
   if (cv::countNonZero(gc_roi == cv::GC_BGD) == 0) {
-    // No definite background left: let the ring along the window's edge be background.
-    gc_roi.row(0).setTo(cv::GC_BGD);
-    gc_roi.row(gc_roi.rows - 1).setTo(cv::GC_BGD);
-    gc_roi.col(0).setTo(cv::GC_BGD);
-    gc_roi.col(gc_roi.cols - 1).setTo(cv::GC_BGD);
+    // No definite background left: let the keyed background along the window's edge be.
+    cv::Mat ring = cv::Mat::zeros(gc_roi.size(), CV_8U);
+    cv::rectangle(ring, cv::Rect(0, 0, ring.cols, ring.rows), cv::Scalar(255), 1);
+    gc_roi.setTo(cv::GC_BGD, ring & (keyed(roi) == 0));
   }
   cv::Mat roi_mask = gc_roi.clone();
   cv::Mat bgd_model, fgd_model;
@@ -250,6 +484,8 @@ void check_mask(const GarmentImage& image, const cv::Mat& mask, bool all_borders
 
 }  // namespace
 
+cv::Mat clean_garment_mask(const cv::Mat& mask) { return clean_mask(mask > 0); }
+
 int count_touched_borders(const cv::Mat& mask) {
   if (mask.empty()) return 0;
   int n = 0;
@@ -286,19 +522,40 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
 
   double scale = 1.0;
   const cv::Mat small = downsample(image.bgr, options.work_side, &scale);
-  cv::Mat mask = key_background(small, result.warnings);
-  result.method = "keying";
+  const KeyingMaps maps = keying_maps(small, result.warnings);
+  // Two keyed candidates: the plain flood over background-coloured pixels, and the edge-aware
+  // one that also passes cast shadows but never crosses a strong edge (so a leak into a stripe of
+  // the background's colour stops where the stripe meets a dark one).
+  std::vector<Candidate> candidates;
+  candidates.push_back(make_candidate("keying", foreground_from_background(maps.bg_like), maps.edges));
+  candidates.push_back(make_candidate(
+      "edge-aware keying",
+      foreground_from_background((maps.bg_like | maps.shadow_like) & ~maps.edges), maps.edges));
+  size_t best = 0;
+  for (size_t i = 1; i < candidates.size(); ++i) {
+    if (candidates[i].score > candidates[best].score) best = i;
+  }
+  for (const auto& c : candidates) {
+    result.candidates.push_back({c.name, c.score, c.shape.compactness, c.shape.edge_support});
+  }
+  cv::Mat mask = candidates[best].mask;
+  result.method = candidates[best].name;
+  double agreement = 1.0;
   if (options.grabcut && cv::countNonZero(mask) > 0 && cv::countNonZero(mask == 0) > 0) {
     cv::Mat refined = refine_grabcut(small, mask);
-    const double agreement = iou(refined, mask);
+    agreement = iou(refined, mask);
     if (agreement >= 0.85) {
       mask = refined;
-      result.method = "keying+grabcut";
+      result.method += "+grabcut";
     } else {
       result.warnings.push_back(fmt::format(
           "GrabCut disagreed with the keyed mask (IoU {:.2f}); kept the keyed mask", agreement));
     }
   }
+  // Confidence: the colour-model refinement agrees with the keyed shape, and the outline lies on
+  // edges of the picture (an outline guessed across a background-coloured stretch has none).
+  const MaskShape final_shape = measure(mask, mask, maps.edges);
+  result.confidence = std::clamp(0.5 * agreement + 0.5 * final_shape.edge_support, 0.0, 1.0);
   result.mask = upsample_mask(mask, image.bgr.size());
   check_mask(image, result.mask, true, result);
   return result;

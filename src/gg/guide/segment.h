@@ -23,6 +23,14 @@ struct SegmentResult {
   cv::Mat mask;                       // 8-bit, 0 or 255, original resolution
   std::string method;                 // "alpha", "mask file", "keying", "keying+grabcut", "sketch"
   std::vector<std::string> warnings;  // e.g. "garment touches 3 image borders"
+  double confidence = 1.0;            // 0..1, see segment_garment
+  struct Candidate {
+    std::string name;     // "keying", "edge-aware keying", with "+closing" when repaired
+    double score = 0.0;   // edge_support * compactness; the highest wins
+    double compactness = 0.0;   // convex hull perimeter / perimeter
+    double edge_support = 0.0;  // fraction of the outline on strong picture edges
+  };
+  std::vector<Candidate> candidates;  // the keyed candidates that were compared
 };
 
 // Alpha channel when present (alpha > 127, largest component, holes filled); else plain-background
@@ -42,6 +50,9 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
 // (nearest) to `size` when it differs but has the same aspect ratio (within 1%); otherwise
 // InvalidInputError naming the file. Read errors as load_garment_image.
 cv::Mat read_mask(const std::filesystem::path& path, cv::Size size);
+
+// The largest 8-connected component of a binary mask with its holes filled (0/255).
+cv::Mat clean_garment_mask(const cv::Mat& mask);
 
 // Which image borders (top, bottom, left, right) a binary mask touches, as a count 0..4.
 int count_touched_borders(const cv::Mat& mask);

@@ -16,6 +16,7 @@
 #include "gg/eval/deform_report.h"
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
+#include "gg/guide/mask_command.h"
 #include "gg/guide/segment.h"
 #include "gg/eval/silhouette.h"
 #include "gg/io/gltf.h"
@@ -149,6 +150,9 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
     throw InvalidInputError("generate: give either --guide or --guide-cmd, not both");
   }
+  if (!o.mask.empty() && !o.mask_cmd.empty()) {
+    throw InvalidInputError("generate: give either --mask or --mask-cmd, not both");
+  }
   nlohmann::json report;
   std::vector<std::string> warnings;
 
@@ -161,11 +165,14 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     if (cv::countNonZero(seg.mask > 127) < 0.005 * double(seg.mask.total())) {
       throw InvalidInputError(fmt::format("{}: the mask covers less than 0.5% of the image", o.mask.string()));
     }
+  } else if (!o.mask_cmd.empty()) {
+    seg = run_mask_command(o.mask_cmd, o.image, image.bgr.size(), o.mask_timeout_s);
   } else {
     seg = segment_garment(image, {.sketch = o.sketch});
   }
   for (const auto& w : seg.warnings) warnings.push_back(w);
-  info("generate: mask by {} ({} x {} px)", seg.method, seg.mask.cols, seg.mask.rows);
+  info("generate: mask by {} ({} x {} px, confidence {:.2f})", seg.method, seg.mask.cols,
+       seg.mask.rows, seg.confidence);
 
   // 2. Template.
   TriMesh templ;
@@ -248,6 +255,13 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   extra["image_camera"]["convention"] =
       "pixel (origin top-left, y down) = pixel_from_xy * (x, y, 1) of a result vertex";
   extra["mask_method"] = seg.method;
+  extra["mask_confidence"] = seg.confidence;
+  for (const auto& c : seg.candidates) {
+    extra["mask_candidates"].push_back({{"name", c.name},
+                                        {"score", c.score},
+                                        {"compactness", c.compactness},
+                                        {"edge_support", c.edge_support}});
+  }
   extra["template"] = template_name;
   extra["guide"] = guide_source;
   extra["warnings"] = warnings;

@@ -14,6 +14,8 @@ namespace gg {
 struct GenerateOptions {
   std::filesystem::path image;
   std::filesystem::path mask;   // optional user mask
+  std::string mask_cmd;         // optional external segmenter, with {image} {out}
+  double mask_timeout_s = 600.0;
   bool sketch = false;          // the image is a line drawing
   std::string template_spec = "auto";  // a built-in name, a mesh file, or "auto"
   std::filesystem::path guide;  // optional user guide mesh
