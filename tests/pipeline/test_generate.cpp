@@ -135,7 +135,10 @@ TEST(Generate, GuideContradictingTheTemplateIsReported) {
   o.deform.iterations = 5;
   o.texture_size = 0;
   const nlohmann::json report = gg::generate_garment(o);
-  ASSERT_FALSE(report["warnings"].empty());
-  EXPECT_NE(report["warnings"][0].get<std::string>().find("contradicts"), std::string::npos);
+  bool contradiction = false;
+  for (const auto& w : report["warnings"]) {
+    contradiction |= w.get<std::string>().find("contradicts") != std::string::npos;
+  }
+  EXPECT_TRUE(contradiction) << report["warnings"].dump();
   fs::remove_all(d);
 }
