@@ -78,7 +78,7 @@ gg_module(sim DEPS gg_geometry gg_render gg_io)
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(garmentgen PRIVATE gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+target_link_libraries(garmentgen PRIVATE gg_sim gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 
 if(GG_BUILD_TESTS)
   enable_testing()

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   gg::cli::register_inflate(app);
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
+  gg::cli::register_simulate(app);
+  gg::cli::register_resize(app);
 
   try {
     app.parse(argc, argv);

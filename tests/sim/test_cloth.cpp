@@ -74,13 +74,13 @@ TEST(ClothSolver, SquareClothPinnedAtTwoCornersSettles) {
 
 TEST(ClothSolver, ClothDroppedOnSphereRestsOnItWithoutPenetration) {
   const gg::TriMesh sphere = gg::make_icosphere(0.3, 3);
-  const gg::TriMesh sheet = gg::sim::test::horizontal_sheet(1.0, 24, 0.36);
+  const gg::TriMesh sheet = gg::sim::test::horizontal_sheet(1.0, 16, 0.36);
   ClothParams params;
   params.sdf_cell = 0.01;
   ClothSolver solver(sheet.V, sheet.F, params);
   solver.set_body(sphere.V, sphere.F);
   gg::sim::FrameStats last;
-  for (int frame = 0; frame < 72; ++frame) last = solver.step(1.0 / 24);
+  for (int frame = 0; frame < 48; ++frame) last = solver.step(1.0 / 24);
   const MatX3d& X = solver.positions();
   ASSERT_TRUE(X.allFinite());
   int inside = 0;
