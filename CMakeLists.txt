@@ -82,7 +82,7 @@ gg_module(serve DEPS gg_pipeline gg_sim PkgConfig::HTTPLIB)
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(garmentgen PRIVATE gg_serve gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+target_link_libraries(garmentgen PRIVATE gg_serve gg_sim gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 
 include(web/studio/studio.cmake)
 

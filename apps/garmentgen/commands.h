@@ -16,5 +16,7 @@ void register_inflate(CLI::App& app);
 void register_texture(CLI::App& app);
 void register_paint(CLI::App& app);
 void register_serve(CLI::App& app);
+void register_simulate(CLI::App& app);
+void register_resize(CLI::App& app);
 
 }  // namespace gg::cli

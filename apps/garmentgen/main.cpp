@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
   gg::cli::register_serve(app);
+  gg::cli::register_simulate(app);
+  gg::cli::register_resize(app);
 
   try {
     app.parse(argc, argv);
