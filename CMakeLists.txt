@@ -36,6 +36,7 @@ target_link_libraries(gg_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFI
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+include(cmake/web.cmake)  # the three.js viewer bundle (web/) and gg_embed_file
 
 add_library(gg_warnings INTERFACE)
 target_compile_options(gg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-declarations
@@ -69,10 +70,14 @@ gg_module(geometry DEPS gg_mesh gg_cholmod)
 target_include_directories(gg_geometry SYSTEM INTERFACE ${NANOFLANN_INCLUDE_DIR})
 gg_module(render DEPS gg_geometry gg_io)
 gg_module(deform DEPS gg_geometry gg_render gg_io)
-gg_module(guide DEPS gg_geometry gg_io)
+gg_module(guide DEPS gg_geometry gg_render gg_io)
 gg_module(texture DEPS gg_render gg_io)
-gg_module(eval DEPS gg_deform gg_render gg_io)
+gg_module(eval DEPS gg_render gg_io)
 gg_module(pipeline DEPS gg_eval gg_guide gg_texture gg_deform)
+if(GG_HAVE_WEB_VIEWER)
+  gg_embed_file(gg_pipeline web_viewer_bundle ${GG_WEB_BUNDLE})
+  target_compile_definitions(gg_pipeline PRIVATE GG_HAVE_WEB_VIEWER=1)
+endif()
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})

@@ -26,6 +26,9 @@ deps:
 	@if [ ! -x tools/node_modules/.bin/gltf-validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then \
 	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install of gltf-validator failed; GLB validation tests will be skipped"; \
 	fi
+	@if [ ! -x web/node_modules/.bin/esbuild ] || [ ! -f web/node_modules/three/package.json ]; then \
+	  (cd web && npm ci --no-audit --no-fund --silent) || echo "warning: npm ci in web/ failed; report.html will have no 3D view"; \
+	fi
 
 $(BUILD_DIR)/CMakeCache.txt:
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DGG_WERROR=$(GG_WERROR) $(CMAKE_FLAGS)

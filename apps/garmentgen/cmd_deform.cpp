@@ -4,17 +4,19 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "format_option.h"
 #include "gg/core/log.h"
 #include "gg/deform/deform.h"
-#include "gg/eval/deform_report.h"
+#include "gg/pipeline/deform_outputs.h"
 #include "gg/io/mesh_io.h"
+#include "gg/pipeline/report_json.h"
 #include "gg/pipeline/template_library.h"
 
 namespace gg::cli {
 
 void register_deform(CLI::App& app) {
   struct Args {
-    std::string templ, guide, out;
+    std::string templ, guide, out, formats = "obj";
     DeformCliOptions deform;
   };
   auto a = std::make_shared<Args>();
@@ -25,14 +27,23 @@ void register_deform(CLI::App& app) {
       ->required();
   cmd->add_option("--guide", a->guide, "Guide mesh, watertight and coarse")->required();
   cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
+      ->capture_default_str()
+      ->check(mesh_formats_validator());
   a->deform.add_to(cmd);
   cmd->callback([a] {
     const DeformConfig config = a->deform.resolve(DeformConfig{});
     const TriMesh templ = load_template(a->templ);
     const TriMesh guide = read_mesh(a->guide);
     const DeformResult r = deform_to_guide(templ, guide, config);
-    write_deform_outputs(a->out, templ, guide, r, config,
-                         {{"template_file", a->templ}, {"guide_file", a->guide}});
+    nlohmann::json extra = report_header("deform", "guide");
+    if (is_builtin_template(a->templ)) {
+      extra["template"] = a->templ;
+    } else {
+      put_path(extra, "template_file", a->templ);
+    }
+    put_path(extra, "guide_file", a->guide);
+    write_deform_outputs(a->out, templ, guide, r, config, extra, parse_mesh_formats(a->formats));
     info("deform: {}; results in {}", r.stop_reason, a->out);
   });
 }

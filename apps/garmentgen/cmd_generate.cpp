@@ -3,9 +3,11 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "format_option.h"
 #include "gg/core/log.h"
 #include "gg/io/image_io.h"
 #include "gg/pipeline/example_image.h"
+#include "gg/pipeline/garment_files.h"
 #include "gg/pipeline/generate.h"
 
 namespace gg::cli {
@@ -13,7 +15,7 @@ namespace gg::cli {
 void register_generate(CLI::App& app) {
   struct Args {
     GenerateOptions o;
-    std::string image, mask, guide, out;
+    std::string image, mask, guide, out, formats = "obj,glb";
     DeformCliOptions deform;
   };
   auto a = std::make_shared<Args>();
@@ -40,6 +42,15 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
+  cmd->add_option("--template-units", a->o.template_units,
+                  "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
+  cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--garment-width", a->o.garment_width_m, "Width of the result in metres (overrides the template's size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
+      ->capture_default_str()
+      ->check(mesh_formats_validator());
   cmd->add_option("--out", a->out, "Output directory")->required();
   a->deform.add_to(cmd);
   cmd->callback([a] {
@@ -48,6 +59,7 @@ void register_generate(CLI::App& app) {
     o.mask = a->mask;
     o.guide = a->guide;
     o.out = a->out;
+    o.formats = parse_mesh_formats(a->formats);
     o.deform = a->deform.resolve(GenerateOptions::default_generate_config());
     generate_garment(o);
     info("generate: results in {} (open report.html)", a->out);

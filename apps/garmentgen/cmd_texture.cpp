@@ -13,9 +13,11 @@
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/guide/fit_mesh_to_mask.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/io/obj.h"
+#include "gg/pipeline/report_json.h"
 #include "gg/render/pictures.h"
 #include "gg/texture/estimate_texture.h"
 #include "gg/texture/painter.h"
@@ -94,16 +96,9 @@ void register_texture(CLI::App& app) {
         mask = gray_min < 250;
       }
     }
-    const cv::Rect box = cv::boundingRect(mask);
-    if (box.area() == 0) throw InvalidInputError(fmt::format("{}: the garment mask is empty", a->image));
-    // No pixel_from_xy: fit the mesh's XY bounding box into the mask's bounding box (uniform
-    // scale: the smaller of the two ratios, centres matched).
-    const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-    const double s = std::min(box.width / std::max(hi.x() - lo.x(), 1e-12),
-                              box.height / std::max(hi.y() - lo.y(), 1e-12));
-    const double bx = box.x + 0.5 * box.width, by = box.y + 0.5 * box.height;
-    const double mx = 0.5 * (lo.x() + hi.x()), my = 0.5 * (lo.y() + hi.y());
-    const PixelFromXy A = make_pixel_from_xy(s, bx - s * mx, by + s * my);
+    if (cv::countNonZero(mask) == 0) throw InvalidInputError(fmt::format("{}: the garment mask is empty", a->image));
+    // No pixel_from_xy: the mesh's XY bounding box fitted into the mask's (gg/guide/fit_mesh_to_mask.h).
+    const PixelFromXy A = fit_mesh_to_mask(mesh.V, mask);
 
     const std::filesystem::path dir(a->out);
     make_dir(dir / "renders");
@@ -134,10 +129,12 @@ void register_texture(CLI::App& app) {
     MeshWriteOptions mo;
     mo.texture = r.texture;
     write_mesh(mesh, dir / "garment.glb", mo);
-    nlohmann::json report = r.report;
-    report["mesh"] = a->mesh;
-    report["image"] = a->image;
-    report["pixel_from_xy"] = {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
+    nlohmann::json report = report_header("texture", "mesh");
+    for (const auto& [k, v] : r.report.items()) report[k] = v;
+    put_path(report, "mesh_file", a->mesh);
+    put_path(report, "image_file", a->image);
+    if (!a->mask.empty()) put_path(report, "mask_file", a->mask);
+    report["image_camera"]["pixel_from_xy"] = {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
     write_text_file(dir / "report.json", report.dump(2) + "\n");
     const std::vector<cv::Mat> pics = render_textured_turntable(mesh, r.texture, a->views);
     std::vector<std::string> labels;

@@ -40,6 +40,21 @@ TEST(PlotSvg, HasOnePolylinePerSeries) {
   EXPECT_NE(svg.find(">cd<"), std::string::npos);
 }
 
+TEST(PlotSvg, LogRangeIgnoresTinyValuesAndTicksAreWholeIterations) {
+  std::vector<double> v(151);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 10.0 / double(i + 1);
+  v[100] = 1e-30;  // a term that reached (almost) zero
+  const std::string svg = gg::plot_series_svg({{"cd", v}}, "loss");
+  // Decades 1e-2 .. 1e1 (the values 10 / (i + 1)); the 1e-30 value is left out.
+  EXPECT_NE(svg.find(">1e1<"), std::string::npos);
+  EXPECT_NE(svg.find(">1e-2<"), std::string::npos);
+  EXPECT_EQ(svg.find(">1e-3<"), std::string::npos);
+  EXPECT_EQ(svg.find(">1e-30<"), std::string::npos);
+  // 150 iterations: ticks every 50 (1-2-5 steps, at most 6 intervals).
+  for (const char* t : {">0<", ">50<", ">100<", ">150<"}) EXPECT_NE(svg.find(t), std::string::npos) << t;
+  EXPECT_EQ(svg.find(">38<"), std::string::npos);  // (n - 1) / 4 = 37.5 ticks are gone
+}
+
 #include "gg/eval/compare.h"
 
 TEST(MultiviewIou, IdenticalIsOneAndDifferentIsLess) {

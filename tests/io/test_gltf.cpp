@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -59,12 +61,16 @@ TEST(Gltf, GlbRoundTripSplitsOnlyAtSeams) {
   const gg::TriMesh m = sphere_with_normals();
   gg::write_glb(m, dir / "s.glb");
   const gg::TriMesh r = gg::read_gltf(dir / "s.glb");
-  // The glTF vertex count is the number of distinct (position, uv, normal) corners.
+  // The glTF vertex count (one UV per glTF vertex) is the number of distinct (position, uv,
+  // normal) corners; _GARMENT_VERTEX welds them back to the written vertices exactly.
   std::set<std::tuple<int, int, int>> corners;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) corners.insert({m.F(f, k), m.FUV(f, k), m.FN(f, k)});
-  EXPECT_EQ(r.num_vertices(), static_cast<int>(corners.size()));
-  EXPECT_GT(r.num_vertices(), m.num_vertices());  // the sphere has a UV seam
+  EXPECT_EQ(r.UV.rows(), static_cast<Eigen::Index>(corners.size()));
+  EXPECT_GT(r.UV.rows(), m.num_vertices());  // the sphere has a UV seam
+  ASSERT_EQ(r.num_vertices(), m.num_vertices());
+  EXPECT_EQ(r.F, m.F);
+  EXPECT_LT((r.V - m.V).cwiseAbs().maxCoeff(), 1e-6);
   ASSERT_EQ(r.num_faces(), m.num_faces());
   ASSERT_TRUE(r.has_uvs());
   ASSERT_TRUE(r.has_normals());
@@ -170,5 +176,39 @@ TEST(Gltf, WrittenGlbPassesKhronosValidator) {
     const int status = pclose(pipe);
     EXPECT_EQ(status, 0) << out;
     EXPECT_NE(out.find("numErrors=0"), std::string::npos) << out;
+    EXPECT_NE(out.find("numWarnings=0"), std::string::npos) << out;
   }
+}
+
+TEST(Gltf, GarmentVertexWeldsSplitPositionsAndCarriesExtras) {
+  TempDir dir;
+  // Two triangles sharing an edge whose two positions are stored twice (an exporter's seam): the
+  // vertex index maps 3 -> 1 and 4 -> 2, so the reader welds the seam shut.
+  gg::TriMesh m;
+  m.V.resize(6, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 0, 1, 0;
+  m.F.resize(2, 3);
+  m.F << 0, 1, 2, 4, 3, 5;
+  gg::GlbWriteOptions opt;
+  opt.vertex_index.resize(6);
+  opt.vertex_index << 0, 1, 2, 3, 1, 2;
+  opt.mesh_extras = {{"openings", {{{"name", "top"}, {"vertices", {0, 1}}}}}};
+  opt.scene_name = "my scene";
+  gg::write_glb(m, dir / "w.glb", opt);
+  const gg::TriMesh r = gg::read_gltf(dir / "w.glb");
+  ASSERT_EQ(r.num_vertices(), 4);
+  EXPECT_EQ(r.F.row(0), Eigen::RowVector3i(0, 1, 2));
+  EXPECT_EQ(r.F.row(1), Eigen::RowVector3i(1, 3, 2));
+  EXPECT_EQ(r.V.row(3), Eigen::RowVector3d(1, 1, 0));
+  const std::string bytes = [&] {
+    std::ifstream in(dir / "w.glb", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_NE(bytes.find("\"_GARMENT_VERTEX\""), std::string::npos);
+  EXPECT_NE(bytes.find("\"openings\""), std::string::npos);
+  EXPECT_NE(bytes.find("\"my scene\""), std::string::npos);
+  // A vertex index that joins two different positions is refused on read.
+  opt.vertex_index << 0, 1, 2, 3, 2, 1;
+  gg::write_glb(m, dir / "bad.glb", opt);
+  EXPECT_THROW(gg::read_gltf(dir / "bad.glb"), gg::InvalidInputError);
 }

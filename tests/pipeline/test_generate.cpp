@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 
 #include <opencv2/imgproc.hpp>
@@ -91,6 +92,80 @@ TEST(Generate, PhotoToGarmentInTheImageFrame) {
   EXPECT_NEAR(report["fit"]["silhouette_iou"].get<double>(), iou, 0.05);
   EXPECT_LT(report["fit"]["texture_mae"].get<double>(), 0.15);
   EXPECT_EQ(result.texture_path.filename(), "texture.png");
+
+  // Metres and the placement: the 0.7 m built-in T-shirt stays T-shirt sized, standing on y = 0
+  // with its vertical axis at x = z = 0.
+  const Eigen::RowVector3d lo = result.V.colwise().minCoeff(), hi = result.V.colwise().maxCoeff();
+  EXPECT_GT(hi.y() - lo.y(), 0.45);
+  EXPECT_LT(hi.y() - lo.y(), 1.0);
+  EXPECT_NEAR(lo.y(), 0.0, 1e-6);
+  EXPECT_NEAR(lo.x() + hi.x(), 0.0, 1e-6);
+  EXPECT_NEAR(lo.z() + hi.z(), 0.0, 1e-6);
+  EXPECT_NEAR(report["garment"]["height_m"].get<double>(), hi.y() - lo.y(), 1e-6);
+  EXPECT_EQ(report["units"], "m");
+  EXPECT_EQ(report["version"], GG_VERSION);
+  EXPECT_TRUE(report.contains("image_file_absolute"));
+  EXPECT_TRUE(fs::path(report["image_file_absolute"].get<std::string>()).is_absolute());
+  EXPECT_EQ(report["garment"]["openings"].size(), 4u);
+  // Normals on every face of the OBJ; the GLB welds back onto the OBJ's vertices exactly.
+  ASSERT_TRUE(result.has_normals());
+  const gg::TriMesh glb = gg::read_mesh(o.out / "garment.glb");
+  EXPECT_EQ(glb.F, result.F);
+  EXPECT_LT((glb.V - result.V).cwiseAbs().maxCoeff(), 1e-5);
+  ASSERT_TRUE(glb.has_normals());
+  EXPECT_TRUE(fs::exists(o.out / "renders/overlay.png"));
+  const std::string html = gg::read_text_file(o.out / "report.html");
+  EXPECT_NE(html.find("GarmentViewer"), std::string::npos);
+  EXPECT_NE(html.find("<polygon points="), std::string::npos);
+  // The Khronos validator: no errors, no warnings.
+  const fs::path tools = fs::path(GG_SOURCE_DIR) / "tools";
+  if (fs::exists(tools / "node_modules/gltf-validator/package.json") &&
+      std::system("node --version > /dev/null 2>&1") == 0) {
+    const std::string cmd = "node \"" + (tools / "validate_gltf.mjs").string() + "\" \"" +
+                            (o.out / "garment.glb").string() + "\" > \"" + (d / "validator.txt").string() + "\" 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    const std::string out = gg::read_text_file(d / "validator.txt");
+    EXPECT_NE(out.find("numErrors=0 numWarnings=0"), std::string::npos) << out;
+    fs::remove(d / "validator.txt");
+  }
+  // The report on disk is the one computed in memory, written once.
+  EXPECT_EQ(nlohmann::json::parse(gg::read_text_file(o.out / "report.json")), report);
+  fs::remove_all(d);
+}
+
+TEST(Generate, StagesReturnValuesAndWriteNothing) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const fs::path d = temp_dir("stages");
+  gg::write_png(gg::make_example_photo("dress", 200), d / "photo.png");
+  gg::GenerateOptions o;
+  o.image = d / "photo.png";
+  o.template_spec = "auto";
+  o.out = d / "out";
+  o.deform.iterations = 20;
+  o.deform.mesh_samples = o.deform.guide_samples = 1000;
+  o.deform.views = 1;
+  o.deform.view_size = 64;
+  o.silhouette_side = 96;
+  o.texture_size = 64;
+  fs::create_directories(d / "scratch");
+  const gg::GenerateResult g = gg::run_generate(o, d / "scratch");
+  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_TRUE(fs::is_empty(d / "scratch"));
+  EXPECT_EQ(g.mask.mask.size(), cv::Size(160, 200));
+  EXPECT_EQ(g.templ.name, "dress");
+  ASSERT_TRUE(g.templ.ranking.is_array());
+  EXPECT_EQ(g.templ.ranking[0]["template"].get<std::string>(), "dress");
+  EXPECT_EQ(g.deformation.garment.F, g.templ.mesh.F);
+  EXPECT_EQ(g.deformation.garment.V, g.deformation.result.V);
+  ASSERT_TRUE(g.texture.has_value());
+  EXPECT_EQ(g.texture->texture.size(), cv::Size(64, 64));
+  const double iou = g.fit["silhouette_iou"].get<double>();
+  EXPECT_GT(iou, 0.5);
+  EXPECT_LE(iou, 1.0);
+  const nlohmann::json r = gg::generate_report(o, g);
+  EXPECT_EQ(r["template"], "dress");
+  EXPECT_EQ(r["fit"], g.fit);
+  EXPECT_EQ(r["iterations_run"].get<int>(), 20);
   fs::remove_all(d);
 }
 

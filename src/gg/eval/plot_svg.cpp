@@ -29,17 +29,20 @@ std::string plot_series_svg(const std::vector<PlotSeries>& series, const std::st
                             int width, int height) {
   const double left = 70, right = 160, top = 40, bottom = 45;
   const double pw = width - left - right, ph = height - top - bottom;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  // Values below 1e-12 of the largest (a term that reached zero, round-off) are left out, so the
+  // log axis does not stretch over many empty decades.
+  double hi = -std::numeric_limits<double>::infinity();
   std::size_t n = 1;
   for (const auto& s : series) {
     n = std::max(n, s.values.size());
-    for (double v : s.values) {
-      if (v > 0 && std::isfinite(v)) {
-        lo = std::min(lo, std::log10(v));
-        hi = std::max(hi, std::log10(v));
-      }
-    }
+    for (double v : s.values)
+      if (v > 0 && std::isfinite(v)) hi = std::max(hi, std::log10(v));
   }
+  const double cutoff = hi - 12.0;
+  double lo = std::numeric_limits<double>::infinity();
+  for (const auto& s : series)
+    for (double v : s.values)
+      if (v > 0 && std::isfinite(v) && std::log10(v) >= cutoff) lo = std::min(lo, std::log10(v));
   if (!std::isfinite(lo)) lo = -1, hi = 0;
   lo = std::floor(lo);
   hi = std::max(std::ceil(hi), lo + 1);
@@ -57,10 +60,19 @@ std::string plot_series_svg(const std::vector<PlotSeries>& series, const std::st
         "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">1e{}</text>\n",
         left, Y(d), left + pw, Y(d), left - 6, Y(d) + 4, d);
   }
-  for (int k = 0; k <= 4; ++k) {
-    const double i = (n - 1) * k / 4.0;
-    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", X(i),
-                       top + ph + 18, int(std::round(i)));
+  // Iteration ticks at whole numbers: a 1-2-5 step giving at most 6 intervals.
+  {
+    const double span = std::max<double>(1.0, double(n - 1));
+    double step = 1.0;
+    for (double base = 1.0;; base *= 10.0) {
+      if (span / base <= 6.0) { step = base; break; }
+      if (span / (2.0 * base) <= 6.0) { step = 2.0 * base; break; }
+      if (span / (5.0 * base) <= 6.0) { step = 5.0 * base; break; }
+    }
+    for (double i = 0.0; i <= span + 1e-9; i += step) {
+      svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", X(i),
+                         top + ph + 18, static_cast<long long>(i));
+    }
   }
   svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">iteration</text>\n",
                      left + pw / 2, height - 8);
@@ -72,7 +84,7 @@ std::string plot_series_svg(const std::vector<PlotSeries>& series, const std::st
     std::string pts;
     for (std::size_t i = 0; i < series[s].values.size(); ++i) {
       const double v = series[s].values[i];
-      if (!(v > 0) || !std::isfinite(v)) continue;
+      if (!(v > 0) || !std::isfinite(v) || std::log10(v) < cutoff) continue;
       pts += fmt::format("{:.1f},{:.1f} ", X(double(i)), Y(std::log10(v)));
     }
     svg += fmt::format(

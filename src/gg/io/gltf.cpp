@@ -1,5 +1,6 @@
 #include "gg/io/gltf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -187,10 +188,11 @@ Eigen::Matrix4d node_transform(const tinygltf::Node& n) {
 }
 
 struct Collected {
-  std::vector<double> V, UV, N;
+  std::vector<double> V, UV, N, weld;
   std::vector<int> F, material, group;
   std::vector<std::string> group_names;
   bool all_uv = true, all_normals = true, any_uv = false, any_normals = false;
+  bool all_weld = true, any_weld = false;
 };
 
 void add_mesh(const tinygltf::Model& model, int mesh_index, const Eigen::Matrix4d& M,
@@ -253,6 +255,18 @@ void add_mesh(const tinygltf::Model& model, int mesh_index, const Eigen::Matrix4
     } else {
       c.N.resize(c.N.size() + 3 * n, 0.0);
       c.all_normals = false;
+    }
+    const auto wid = p.attributes.find(kGarmentVertexAttribute);
+    if (wid != p.attributes.end()) {
+      const std::vector<double> W = read_accessor(model, wid->second, 1, source, kGarmentVertexAttribute);
+      if (W.size() != n) {
+        throw InvalidInputError(fmt::format("{}: {} and POSITION counts differ", source, kGarmentVertexAttribute));
+      }
+      c.weld.insert(c.weld.end(), W.begin(), W.end());
+      c.any_weld = true;
+    } else {
+      c.weld.resize(c.weld.size() + n, -1.0);
+      c.all_weld = false;
     }
     std::vector<double> I;
     if (p.indices >= 0) {
@@ -338,6 +352,61 @@ int base_color_image(const tinygltf::Model& model, const std::vector<int>& used_
   return -1;
 }
 
+// Welds the glTF vertices of `m` (FUV = FN = F on entry) by their _GARMENT_VERTEX values `ids`.
+void weld_by_vertex_index(TriMesh& m, const std::vector<double>& ids, const std::string& source) {
+  std::vector<long long> values;
+  values.reserve(ids.size());
+  for (double d : ids) {
+    if (!(d >= 0.0) || d != std::floor(d) || d > double(std::numeric_limits<int>::max())) {
+      throw InvalidInputError(fmt::format("{}: {} holds {}, not a vertex index", source, kGarmentVertexAttribute, d));
+    }
+    values.push_back(static_cast<long long>(d));
+  }
+  std::vector<long long> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::unordered_map<long long, int> row;
+  for (size_t i = 0; i < sorted.size(); ++i) row[sorted[i]] = static_cast<int>(i);
+  MatX3d V(static_cast<Eigen::Index>(sorted.size()), 3);
+  std::vector<bool> set(sorted.size(), false);
+  const double tol = 1e-5 * std::max(1.0, (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm());
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    const int r = row[values[static_cast<size_t>(i)]];
+    if (!set[static_cast<size_t>(r)]) {
+      V.row(r) = m.V.row(i);
+      set[static_cast<size_t>(r)] = true;
+    } else if ((V.row(r) - m.V.row(i)).norm() > tol) {
+      throw InvalidInputError(fmt::format("{}: glTF vertices with {} {} lie at different positions",
+                                          source, kGarmentVertexAttribute, values[static_cast<size_t>(i)]));
+    }
+  }
+  const MatX3i glTF_F = m.F;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) m.F(f, k) = row[values[static_cast<size_t>(glTF_F(f, k))]];
+  if (m.UV.rows() > 0) m.FUV = glTF_F;
+  if (m.N.rows() > 0) m.FN = glTF_F;
+  m.V = std::move(V);
+}
+
+// nlohmann::json -> tinygltf::Value (extras).
+tinygltf::Value to_value(const nlohmann::json& j) {
+  if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
+  if (j.is_number_integer()) return tinygltf::Value(static_cast<int>(j.get<long long>()));
+  if (j.is_number()) return tinygltf::Value(j.get<double>());
+  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  if (j.is_array()) {
+    tinygltf::Value::Array a;
+    for (const auto& e : j) a.push_back(to_value(e));
+    return tinygltf::Value(std::move(a));
+  }
+  if (j.is_object()) {
+    tinygltf::Value::Object o;
+    for (const auto& [k, v] : j.items()) o[k] = to_value(v);
+    return tinygltf::Value(std::move(o));
+  }
+  return tinygltf::Value();
+}
+
 }  // namespace
 
 TriMesh read_gltf(const fs::path& path) {
@@ -385,6 +454,7 @@ TriMesh read_gltf(const fs::path& path) {
     m.N = Eigen::Map<const RowX3d>(c.N.data(), nv, 3);
     m.FN = m.F;
   }
+  if (c.any_weld && c.all_weld && nf > 0) weld_by_vertex_index(m, c.weld, source);
   if (c.group_names.size() > 1) {
     m.group_names = c.group_names;
     m.face_group = Eigen::Map<const Eigen::VectorXi>(c.group.data(), nf);
@@ -600,6 +670,19 @@ void write_glb(const TriMesh& mesh, const fs::path& path, const GlbWriteOptions&
         TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
   }
 
+  {
+    const bool mapped = opt.vertex_index.size() == mesh.V.rows();
+    if (opt.vertex_index.size() != 0 && !mapped) {
+      throw InvalidInputError(fmt::format("{}: vertex_index has {} entries for {} vertices", path.string(),
+                                          opt.vertex_index.size(), mesh.V.rows()));
+    }
+    off = buf.size();
+    for (const auto& c : verts) append(buf, static_cast<float>(mapped ? opt.vertex_index(c.v) : c.v));
+    prim.attributes[kGarmentVertexAttribute] = add_accessor(
+        model, add_view(model, off, buf.size() - off, TINYGLTF_TARGET_ARRAY_BUFFER),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, n);
+  }
+
   tinygltf::Material mat;
   mat.name = opt.material_name;
   mat.doubleSided = true;  // garments are thin shells seen from both sides
@@ -634,14 +717,16 @@ void write_glb(const TriMesh& mesh, const fs::path& path, const GlbWriteOptions&
   prim.material = 0;
 
   tinygltf::Mesh gm;
-  gm.name = "garment";
+  gm.name = opt.mesh_name;
   gm.primitives.push_back(prim);
+  if (!opt.mesh_extras.is_null()) gm.extras = to_value(opt.mesh_extras);
   model.meshes.push_back(gm);
   tinygltf::Node node;
   node.mesh = 0;
-  node.name = "garment";
+  node.name = opt.mesh_name;
   model.nodes.push_back(node);
   tinygltf::Scene scene;
+  scene.name = opt.scene_name;
   scene.nodes.push_back(0);
   model.scenes.push_back(scene);
   model.defaultScene = 0;

@@ -13,16 +13,19 @@
 #include "gg/core/log.h"
 #include "gg/core/process.h"
 #include "gg/deform/deform.h"
-#include "gg/eval/deform_report.h"
+#include "gg/eval/silhouette.h"
+#include "gg/guide/fit_mesh_to_mask.h"
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
 #include "gg/guide/segment.h"
-#include "gg/eval/silhouette.h"
 #include "gg/io/gltf.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
-#include "gg/pipeline/report_html.h"
 #include "gg/io/obj.h"
+#include "gg/pipeline/deform_outputs.h"
+#include "gg/pipeline/garment_files.h"
+#include "gg/pipeline/report_json.h"
+#include "gg/pipeline/report_html.h"
 #include "gg/pipeline/template_library.h"
 #include "gg/render/pictures.h"
 #include "gg/texture/estimate_texture.h"
@@ -91,27 +94,6 @@ class StagingDir {
   bool released_ = false;
 };
 
-struct Box2 {
-  double x0, y0, x1, y1;
-  double w() const { return x1 - x0; }
-  double h() const { return y1 - y0; }
-};
-
-Box2 xy_box(const MatX3d& V) {
-  return {V.col(0).minCoeff(), V.col(1).minCoeff(), V.col(0).maxCoeff(), V.col(1).maxCoeff()};
-}
-
-// Places a guide made elsewhere in the image: its XY bounding box onto the mask's bounding box
-// (scale from the longest sides, centres matched).
-PixelFromXy fit_guide_to_mask(const TriMesh& guide, const cv::Mat& mask) {
-  const cv::Rect r = cv::boundingRect(mask > 127);
-  const Box2 b = xy_box(guide.V);
-  const double s = std::max(r.width, r.height) / std::max(b.w(), b.h());
-  const double cx = r.x + 0.5 * r.width, cy = r.y + 0.5 * r.height;
-  const double gx = 0.5 * (b.x0 + b.x1), gy = 0.5 * (b.y0 + b.y1);
-  return make_pixel_from_xy(s, cx - s * gx, cy + s * gy);
-}
-
 // Mean absolute error (RGB in [0, 1]) between the textured result rendered in the image's own
 // camera and the image, over the pixels inside both the garment mask and the render.
 double texture_reproduction_error(const TriMesh& garment, const cv::Mat& texture, const cv::Mat& image,
@@ -142,178 +124,294 @@ nlohmann::json matrix_json(const PixelFromXy& A) {
   return {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
 }
 
+
+double aspect(const MatX3d& V) {
+  const Eigen::RowVector3d ext = V.colwise().maxCoeff() - V.colwise().minCoeff();
+  return ext.y() / std::max(ext.x(), 1e-12);
+}
+
 }  // namespace
+
+MaskStage garment_mask(const GenerateOptions& o, const GarmentImage& image) {
+  MaskStage m;
+  if (!o.mask.empty()) {
+    m.mask = read_mask(o.mask, image.bgr.size());
+    m.method = "mask file";
+    if (cv::countNonZero(m.mask > 127) < 0.005 * double(m.mask.total())) {
+      throw InvalidInputError(fmt::format("{}: the mask covers less than 0.5% of the image", o.mask.string()));
+    }
+  } else {
+    SegmentResult seg = segment_garment(image, {.sketch = o.sketch});
+    m.mask = std::move(seg.mask);
+    m.method = std::move(seg.method);
+    m.warnings = std::move(seg.warnings);
+  }
+  info("generate: mask by {} ({} x {} px)", m.method, m.mask.cols, m.mask.rows);
+  return m;
+}
+
+TemplateStage choose_template(const GenerateOptions& o, const cv::Mat& mask) {
+  TemplateStage t;
+  t.name = o.template_spec;
+  if (o.template_spec == "auto") {
+    const auto ranking = rank_builtin_templates(mask);
+    t.name = ranking.front().first;
+    t.ranking = nlohmann::json::array();
+    for (const auto& [name, iou] : ranking) t.ranking.push_back({{"template", name}, {"silhouette_iou", iou}});
+    info("generate: template '{}' chosen (front silhouette IoU {:.3f})", t.name, ranking.front().second);
+    t.mesh = builtin_template(t.name);
+  } else {
+    t.mesh = load_template(o.template_spec);
+  }
+  return t;
+}
+
+GuideStage make_guide(const GenerateOptions& o, const cv::Mat& mask, const TriMesh& templ,
+                      const fs::path& scratch) {
+  GuideStage g;
+  if (!o.guide.empty()) {
+    g.mesh = read_mesh(o.guide);
+    g.source = "file " + o.guide.string();
+    g.pixel_from_xy = fit_mesh_to_mask(g.mesh.V, mask);
+  } else if (!o.guide_cmd.empty()) {
+    const fs::path mask_file = scratch / "mask.png";
+    write_png(mask, mask_file);
+    const fs::path out_file = scratch / "guide_external.obj";
+    const auto argv = substitute_placeholders(
+        split_command(o.guide_cmd),
+        {{"image", o.image.string()}, {"mask", mask_file.string()}, {"out", out_file.string()}});
+    info("generate: running guide program '{}'", argv.front());
+    run_process_checked(argv, o.guide_timeout_s, "--guide-cmd");
+    if (!fs::exists(out_file)) {
+      throw InvalidInputError(fmt::format("--guide-cmd: '{}' exited without writing {}",
+                                          argv.front(), out_file.string()));
+    }
+    g.mesh = read_mesh(out_file);
+    g.source = "command " + argv.front();
+    g.pixel_from_xy = fit_mesh_to_mask(g.mesh.V, mask);
+  } else {
+    const Eigen::RowVector3d ext = templ.V.colwise().maxCoeff() - templ.V.colwise().minCoeff();
+    InflateOptions io;
+    io.depth_to_width = o.guide_thickness > 0 ? o.guide_thickness : ext.z() / std::max(ext.x(), 1e-12);
+    InflateResult inflated = inflate_mask(mask, io);
+    g.mesh = std::move(inflated.mesh);
+    g.pixel_from_xy = inflated.pixel_from_xy;
+    g.source = fmt::format("silhouette inflation (depth/width {:.3f})", io.depth_to_width);
+  }
+  const double guide_aspect = aspect(g.mesh.V), templ_aspect = aspect(templ.V);
+  if (guide_aspect > 2.0 * templ_aspect || guide_aspect < 0.5 * templ_aspect) {
+    g.warnings.push_back(fmt::format(
+        "the guide's height/width ({:.2f}) contradicts the template's ({:.2f}); the template may "
+        "not suit this garment",
+        guide_aspect, templ_aspect));
+  }
+  return g;
+}
+
+DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const cv::Mat& mask,
+                           const GuideStage& guide) {
+  ImageFit fit;
+  const double f = std::min(1.0, double(o.silhouette_side) / std::max(mask.cols, mask.rows));
+  cv::resize(mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
+  fit.pixel_from_xy = scale_pixel_from_xy(guide.pixel_from_xy, f);
+  DeformStage d;
+  d.result = deform_to_guide(templ, guide.mesh, o.deform, fit);
+  d.garment = templ;
+  d.garment.V = d.result.V;
+  return d;
+}
+
+std::optional<TextureResult> texture_garment(const GenerateOptions& o, const TriMesh& garment,
+                                             const GarmentImage& image, const cv::Mat& mask,
+                                             const PixelFromXy& A, const fs::path& scratch) {
+  if (o.texture_size <= 0 || !garment.has_uvs()) return std::nullopt;
+  TextureInputs ti;
+  if (!o.back_image.empty()) {
+    GarmentImage back = load_garment_image(o.back_image);
+    if (back.bgr.size() != image.bgr.size()) cv::resize(back.bgr, back.bgr, image.bgr.size(), 0, 0, cv::INTER_AREA);
+    ti.back_image = back.bgr;
+  }
+  std::unique_ptr<Painter> painter;
+  if (!o.painter_cmd.empty()) {
+    painter = std::make_unique<CommandPainter>(o.painter_cmd, scratch / "painter");
+    ti.painter = painter.get();
+  }
+  ti.prompt = o.prompt;
+  TextureOptions to;
+  to.size = o.texture_size;
+  return estimate_texture(garment, image.bgr, mask, A, ti, to);
+}
+
+GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
+  GenerateResult g;
+  g.image = load_garment_image(o.image);
+  g.mask = garment_mask(o, g.image);
+  g.templ = choose_template(o, g.mask.mask);
+  g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
+  g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
+  const TriMesh& garment = g.deformation.garment;
+  const PixelFromXy& A = g.guide.pixel_from_xy;
+  g.texture = texture_garment(o, garment, g.image, g.mask.mask, A, scratch);
+
+  // Stage 6: metres and the placement convention; the image camera follows the garment.
+  const Eigen::RowVector3d ext = g.templ.mesh.V.colwise().maxCoeff() - g.templ.mesh.V.colwise().minCoeff();
+  g.template_unit = choose_unit(o.template_units, ext.maxCoeff(), "--template-units");
+  if (!g.template_unit.plausible) {
+    g.warnings.push_back(fmt::format("the template's size ({:.4g} file units) fits no length unit; metres assumed "
+                                     "(give --template-units or --garment-height)", ext.maxCoeff()));
+  }
+  g.placement = metric_placement(g.templ.mesh.V, g.template_unit, g.guide.mesh.V, garment.V,
+                                 {o.garment_height_m, o.garment_width_m});
+  TriMesh placed_garment = garment;
+  placed_garment.V = apply_placement(g.placement, garment.V);
+  g.garment = prepare_export_mesh(placed_garment);
+  g.pixel_from_xy = placed_pixel_from_xy(A, g.placement);
+
+  // How well the result matches the picture, measured the way a user would: the placed (metric)
+  // result drawn into the image through its pixel_from_xy against the garment mask, and the
+  // textured render against the picture.
+  const TriMesh& out = g.garment.mesh;
+  const cv::Mat placed = silhouette_in_image(out.V, out.F, g.pixel_from_xy, g.mask.mask.cols, g.mask.mask.rows);
+  g.fit["silhouette_iou"] = mask_iou(placed, g.mask.mask > 127);
+  if (g.texture) {
+    g.fit["texture_mae"] =
+        texture_reproduction_error(out, g.texture->texture, g.image.bgr, g.mask.mask, g.pixel_from_xy);
+  }
+  std::vector<std::string> w = g.mask.warnings;
+  w.insert(w.end(), g.guide.warnings.begin(), g.guide.warnings.end());
+  w.insert(w.end(), g.warnings.begin(), g.warnings.end());
+  g.warnings = std::move(w);
+  return g;
+}
+
+nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g) {
+  const TriMesh& out = g.garment.mesh;
+  nlohmann::json j = report_header("generate");
+  const nlohmann::json deformation = deform_report(g.templ.mesh, out, g.deformation.result, o.deform);
+  for (const auto& [k, v] : deformation.items()) j[k] = v;
+  put_path(j, "image_file", o.image);
+  j["image_size"] = {g.image.bgr.cols, g.image.bgr.rows};
+  j["image_camera"]["pixel_from_xy"] = matrix_json(g.pixel_from_xy);
+  j["image_camera"]["convention"] =
+      "pixel (origin top-left, y down) = pixel_from_xy * (x, y, 1) of a result vertex (metres)";
+  if (!o.mask.empty()) put_path(j, "mask_file", o.mask);
+  j["mask_method"] = g.mask.method;
+  j["template"] = g.templ.name;
+  if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
+  if (!g.templ.ranking.is_null()) j["template_ranking"] = g.templ.ranking;
+  j["template_units"] = {{"unit", unit_name(g.template_unit.unit)},
+                         {"inferred", g.template_unit.inferred},
+                         {"plausible", g.template_unit.plausible}};
+  if (!o.guide.empty()) put_path(j, "guide_file", o.guide);
+  j["guide"] = g.guide.source;
+  const Eigen::RowVector3d ext = out.V.colwise().maxCoeff() - out.V.colwise().minCoeff();
+  j["garment"] = {{"height_m", ext.y()},
+                  {"width_m", ext.x()},
+                  {"depth_m", ext.z()},
+                  {"scale_rule", g.placement.rule},
+                  {"metres_per_guide_unit", g.placement.scale},
+                  {"placement", kPlacementConvention},
+                  {"welded_vertices", g.garment.welded_vertices},
+                  {"openings", named_openings(g.garment)}};
+  j["warnings"] = g.warnings;
+  if (g.texture) {
+    j["texture"] = g.texture->report;
+    const nlohmann::json density = texel_density(out, g.texture->texture.cols);
+    for (const auto& [k, v] : density.items()) j["texture"][k] = v;
+  }
+  j["fit"] = g.fit;
+  return j;
+}
+
+void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const GenerateResult& g,
+                            nlohmann::json& report) {
+  const TriMesh& garment = g.garment.mesh;
+  fs::create_directories(dir / "renders");
+  write_png(g.mask.mask, dir / "mask.png");
+  TriMesh guide = g.guide.mesh;
+  guide.V = apply_placement(g.placement, guide.V);
+  write_mesh(guide, dir / "guide.obj");
+  GarmentFiles files;
+  files.formats = o.formats;
+  files.mesh_extras = {{"garmentgen",
+                        {{"version", GG_VERSION},
+                         {"units", "m"},
+                         {"placement", kPlacementConvention},
+                         {"welded_vertices", g.garment.welded_vertices},
+                         {"openings", report["garment"]["openings"]}}}};
+  if (g.texture) files.texture = g.texture->texture;
+  std::vector<std::string> written = write_garment_files(dir, "garment", g.garment, files);
+  if (g.texture) {
+    const std::vector<cv::Mat> views = render_textured_turntable(garment, g.texture->texture, 4, 384);
+    write_png(make_contact_sheet(views, {"front", "90 deg", "back", "270 deg"}, 4),
+              dir / "renders" / "textured.png");
+  }
+  write_before_after_renders(dir / "renders", g.templ.mesh, guide, garment.V);
+  write_text_file(dir / "loss.svg", loss_plot_svg(g.deformation.result.history));
+
+  // input.png at the original resolution up to 2048 px on the longest side (else scaled, stated),
+  // and the result over it: its outline and the textured render in the image's camera.
+  ReportAssets assets;
+  {
+    const double s = std::min(1.0, 2048.0 / std::max(g.image.bgr.cols, g.image.bgr.rows));
+    cv::Mat small = g.image.bgr;
+    if (s < 1.0) cv::resize(g.image.bgr, small, cv::Size(), s, s, cv::INTER_AREA);
+    write_png(small, dir / "input.png");
+    assets.input_width = small.cols;
+    assets.input_height = small.rows;
+    assets.input_scale = s;
+    const PixelFromXy As = scale_pixel_from_xy(g.pixel_from_xy, s);
+    const cv::Mat sil = silhouette_in_image(garment.V, garment.F, As, small.cols, small.rows);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(sil.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    for (const auto& c : contours) {
+      std::string pts;
+      for (const cv::Point& q : c) pts += fmt::format("{}{},{}", pts.empty() ? "" : " ", q.x, q.y);
+      assets.outlines.push_back(pts);
+    }
+    if (g.texture) {
+      const TexturedRender tr = render_textured(garment, g.texture->texture, image_camera(As, small.cols, small.rows));
+      cv::Mat bgra;
+      cv::cvtColor(tr.color, bgra, cv::COLOR_BGR2BGRA);
+      std::vector<cv::Mat> ch;
+      cv::split(bgra, ch);
+      ch[3] = tr.mask;
+      cv::merge(ch, bgra);
+      write_png(bgra, dir / "renders" / "overlay.png");
+      assets.overlay = true;
+    }
+  }
+  written.insert(written.end(), {"mask.png", "guide.obj", "input.png", "loss.svg", "renders/", "report.json", "report.html"});
+  report["files"] = written;
+  if (std::find(o.formats.begin(), o.formats.end(), "glb") != o.formats.end()) {
+    assets.glb = read_text_file(dir / "garment.glb");
+  } else {
+    // The 3D view needs a GLB even when none is asked for as a file.
+    GlbWriteOptions go = garment_glb_options(g.garment, files);
+    write_glb(garment, dir / ".view.glb", go);
+    assets.glb = read_text_file(dir / ".view.glb");
+    fs::remove(dir / ".view.glb");
+  }
+  write_text_file(dir / "report.json", report.dump(2) + "\n");
+  write_text_file(dir / "report.html", report_html(report, assets));
+}
 
 nlohmann::json generate_garment(const GenerateOptions& o) {
   if (o.out.empty()) throw InvalidInputError("generate: --out is required");
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
     throw InvalidInputError("generate: give either --guide or --guide-cmd, not both");
   }
-  nlohmann::json report;
-  std::vector<std::string> warnings;
-
-  // 1. Image and mask.
-  const GarmentImage image = load_garment_image(o.image);
-  SegmentResult seg;
-  if (!o.mask.empty()) {
-    seg.mask = read_mask(o.mask, image.bgr.size());
-    seg.method = "mask file";
-    if (cv::countNonZero(seg.mask > 127) < 0.005 * double(seg.mask.total())) {
-      throw InvalidInputError(fmt::format("{}: the mask covers less than 0.5% of the image", o.mask.string()));
-    }
-  } else {
-    seg = segment_garment(image, {.sketch = o.sketch});
-  }
-  for (const auto& w : seg.warnings) warnings.push_back(w);
-  info("generate: mask by {} ({} x {} px)", seg.method, seg.mask.cols, seg.mask.rows);
-
-  // 2. Template.
-  TriMesh templ;
-  std::string template_name = o.template_spec;
-  if (o.template_spec == "auto") {
-    const auto ranking = rank_builtin_templates(seg.mask);
-    template_name = ranking.front().first;
-    nlohmann::json r = nlohmann::json::array();
-    for (const auto& [name, iou] : ranking) r.push_back({{"template", name}, {"silhouette_iou", iou}});
-    report["template_ranking"] = r;
-    info("generate: template '{}' chosen (front silhouette IoU {:.3f})", template_name,
-         ranking.front().second);
-    templ = builtin_template(template_name);
-  } else {
-    templ = load_template(o.template_spec);
-  }
-  const Eigen::RowVector3d ext = templ.V.colwise().maxCoeff() - templ.V.colwise().minCoeff();
-  const double template_depth_to_width = ext.z() / std::max(ext.x(), 1e-12);
-
   StagingDir stage(o.out);
-
-  // 3. Guide mesh.
-  TriMesh guide;
-  PixelFromXy A;
-  std::string guide_source;
-  if (!o.guide.empty() || !o.guide_cmd.empty()) {
-    if (!o.guide.empty()) {
-      guide = read_mesh(o.guide);
-      guide_source = "file " + o.guide.string();
-    } else {
-      const fs::path mask_file = stage.path() / "mask.png";
-      write_png(seg.mask, mask_file);
-      const fs::path out_file = stage.path() / "guide_external.obj";
-      const auto argv = substitute_placeholders(
-          split_command(o.guide_cmd),
-          {{"image", o.image.string()}, {"mask", mask_file.string()}, {"out", out_file.string()}});
-      info("generate: running guide program '{}'", argv.front());
-      run_process_checked(argv, o.guide_timeout_s, "--guide-cmd");
-      if (!fs::exists(out_file)) {
-        throw InvalidInputError(fmt::format("--guide-cmd: '{}' exited without writing {}",
-                                            argv.front(), out_file.string()));
-      }
-      guide = read_mesh(out_file);
-      fs::remove(out_file);
-      guide_source = "command " + argv.front();
-    }
-    A = fit_guide_to_mask(guide, seg.mask);
-  } else {
-    InflateOptions io;
-    io.depth_to_width = o.guide_thickness > 0 ? o.guide_thickness : template_depth_to_width;
-    InflateResult inflated = inflate_mask(seg.mask, io);
-    guide = std::move(inflated.mesh);
-    A = inflated.pixel_from_xy;
-    guide_source = fmt::format("silhouette inflation (depth/width {:.3f})", io.depth_to_width);
-  }
-  {
-    const Box2 gb = xy_box(guide.V);
-    const double guide_aspect = gb.h() / std::max(gb.w(), 1e-12);
-    const double templ_aspect = ext.y() / std::max(ext.x(), 1e-12);
-    if (guide_aspect > 2.0 * templ_aspect || guide_aspect < 0.5 * templ_aspect) {
-      warnings.push_back(fmt::format(
-          "the guide's height/width ({:.2f}) contradicts the template's ({:.2f}); the template may "
-          "not suit this garment",
-          guide_aspect, templ_aspect));
-    }
-  }
-
-  // 4. Deform, with the silhouette in the image's camera at a working resolution.
-  ImageFit fit;
-  const double f = std::min(1.0, double(o.silhouette_side) / std::max(seg.mask.cols, seg.mask.rows));
-  cv::resize(seg.mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
-  fit.pixel_from_xy = scale_pixel_from_xy(A, f);
-  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit);
-
-  // 5. Export into the staging directory, then move it into place.
-  nlohmann::json extra;
-  extra["image_file"] = o.image.string();
-  extra["image_size"] = {image.bgr.cols, image.bgr.rows};
-  extra["image_camera"]["pixel_from_xy"] = matrix_json(A);
-  extra["image_camera"]["convention"] =
-      "pixel (origin top-left, y down) = pixel_from_xy * (x, y, 1) of a result vertex";
-  extra["mask_method"] = seg.method;
-  extra["template"] = template_name;
-  extra["guide"] = guide_source;
-  extra["warnings"] = warnings;
-  for (const auto& [k, v] : report.items()) extra[k] = v;
-  write_deform_outputs(stage.path(), templ, guide, r, o.deform, extra);
-  write_png(seg.mask, stage.path() / "mask.png");
-  write_mesh(guide, stage.path() / "guide.obj");
-  TriMesh garment = templ;
-  garment.V = r.V;
-  // How well the result matches the picture, measured the way a user would: the result drawn into
-  // the image through pixel_from_xy against the garment mask.
-  nlohmann::json fit_report;
-  {
-    const cv::Mat placed = silhouette_in_image(garment.V, garment.F, A, seg.mask.cols, seg.mask.rows);
-    fit_report["silhouette_iou"] = mask_iou(placed, seg.mask > 127);
-  }
-  if (o.texture_size > 0 && garment.has_uvs()) {
-    TextureInputs ti;
-    if (!o.back_image.empty()) {
-      GarmentImage back = load_garment_image(o.back_image);
-      if (back.bgr.size() != image.bgr.size()) cv::resize(back.bgr, back.bgr, image.bgr.size(), 0, 0, cv::INTER_AREA);
-      ti.back_image = back.bgr;
-    }
-    std::unique_ptr<Painter> painter;
-    if (!o.painter_cmd.empty()) {
-      painter = std::make_unique<CommandPainter>(o.painter_cmd, stage.path() / "painter");
-      ti.painter = painter.get();
-    }
-    ti.prompt = o.prompt;
-    TextureOptions to;
-    to.size = o.texture_size;
-    const TextureResult tex = estimate_texture(garment, image.bgr, seg.mask, A, ti, to);
-    write_png(tex.texture, stage.path() / "texture.png");
-    ObjWriteOptions obj;
-    obj.texture_path = stage.path() / "texture.png";
-    write_obj(garment, stage.path() / "garment.obj", obj);
-    GlbWriteOptions glb;
-    glb.texture = tex.texture;
-    write_glb(garment, stage.path() / "garment.glb", glb);
-    const std::vector<cv::Mat> views = render_textured_turntable(garment, tex.texture, 4, 384);
-    write_png(make_contact_sheet(views, {"front", "90 deg", "back", "270 deg"}, 4),
-              stage.path() / "renders" / "textured.png");
-    extra["texture"] = tex.report;
-    fit_report["texture_mae"] = texture_reproduction_error(garment, tex.texture, image.bgr, seg.mask, A);
-  } else {
-    write_glb(garment, stage.path() / "garment.glb");
-  }
-  {
-    // The report on disk gets the sections computed after the deformation outputs.
-    nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
-    if (extra.contains("texture")) j["texture"] = extra["texture"];
-    j["fit"] = fit_report;
-    write_text_file(stage.path() / "report.json", j.dump(2) + "\n");
-  }
-  {
-    cv::Mat small;
-    const double g = std::min(1.0, 512.0 / std::max(image.bgr.cols, image.bgr.rows));
-    cv::resize(image.bgr, small, cv::Size(), g, g, cv::INTER_AREA);
-    write_png(small, stage.path() / "input.png");
-  }
-  const nlohmann::json written =
-      nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
-  write_text_file(stage.path() / "report.html", report_html(written));
+  const fs::path scratch = stage.path() / ".scratch";
+  fs::create_directories(scratch);
+  const GenerateResult g = run_generate(o, scratch);
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
+  nlohmann::json report = generate_report(o, g);
+  write_generate_outputs(stage.path(), o, g, report);
   stage.commit(o.out);
-  for (const auto& w : warnings) warn("{}", w);
-  return written;
+  for (const auto& w : g.warnings) warn("{}", w);
+  return report;
 }
 
 }  // namespace gg

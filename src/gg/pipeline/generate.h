@@ -1,13 +1,24 @@
 // `garmentgen generate`: the user's main job. Image -> mask -> guide mesh -> aligned template ->
-// deformation (3D, 2D and silhouette losses) -> export, with every result in the image's frame.
+// deformation (3D, 2D and silhouette losses) -> texture -> export. Each stage is a function that
+// returns its value in memory; every output file is written once, at the end, from those values.
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
+#include "gg/deform/deform.h"
 #include "gg/deform/deform_config.h"
+#include "gg/guide/load_image.h"
+#include "gg/mesh/tri_mesh.h"
+#include "gg/mesh/units.h"
+#include "gg/pipeline/export_garment.h"
+#include "gg/render/image_camera.h"
+#include "gg/texture/estimate_texture.h"
 
 namespace gg {
 
@@ -28,10 +39,91 @@ struct GenerateOptions {
   std::string painter_cmd;
   std::string prompt = "a garment";
   DeformConfig deform = default_generate_config();
+  // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale
+  // unless the result's height or width is given (metres, > 0).
+  std::string template_units;
+  double garment_height_m = 0.0;
+  double garment_width_m = 0.0;
+  // Mesh files written: any of "obj", "glb", "ply", "usda" (parse_mesh_formats).
+  std::vector<std::string> formats = {"obj", "glb"};
   std::filesystem::path out;
 
   static DeformConfig default_generate_config();
 };
+
+// Stage 1: the garment mask (a user mask file, or segmentation of the image).
+struct MaskStage {
+  cv::Mat mask;        // 8-bit, 0 or 255, the image's resolution
+  std::string method;  // how it was made ("mask file", "alpha", "keying+grabcut", ...)
+  std::vector<std::string> warnings;
+};
+MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image);
+
+// Stage 2: the template (a built-in name, a mesh file, or the built-in whose front silhouette best
+// matches the mask).
+struct TemplateStage {
+  TriMesh mesh;
+  std::string name;        // the built-in name or the file as given
+  nlohmann::json ranking;  // for "auto": [{template, silhouette_iou}], best first; else null
+};
+TemplateStage choose_template(const GenerateOptions& options, const cv::Mat& mask);
+
+// Stage 3: the guide mesh and the image camera of its frame. `scratch` is a directory the stage may
+// use for the files an external guide program reads and writes (removed by the caller).
+struct GuideStage {
+  TriMesh mesh;
+  PixelFromXy pixel_from_xy = PixelFromXy::Zero();  // guide (x, y, 1) -> input image pixels
+  std::string source;                               // "silhouette inflation (...)", "file X", "command P"
+  std::vector<std::string> warnings;                // e.g. proportions contradicting the template
+};
+GuideStage make_guide(const GenerateOptions& options, const cv::Mat& mask, const TriMesh& templ,
+                      const std::filesystem::path& scratch);
+
+// Stage 4: the template deformed toward the guide, with the silhouette term in the image's camera.
+// The garment keeps the template's faces, UVs and vertex order; its positions are in the guide's
+// frame (so `guide.pixel_from_xy` places it on the image).
+struct DeformStage {
+  DeformResult result;
+  TriMesh garment;
+};
+DeformStage deform_garment(const GenerateOptions& options, const TriMesh& templ, const cv::Mat& mask,
+                           const GuideStage& guide);
+
+// Stage 5: the texture atlas (none when texture_size is 0 or the template has no UVs). `scratch`
+// holds the files an external painter reads and writes.
+std::optional<TextureResult> texture_garment(const GenerateOptions& options, const TriMesh& garment,
+                                             const GarmentImage& image, const cv::Mat& mask,
+                                             const PixelFromXy& pixel_from_xy,
+                                             const std::filesystem::path& scratch);
+
+// Everything generate computed, in memory.
+struct GenerateResult {
+  GarmentImage image;
+  MaskStage mask;
+  TemplateStage templ;
+  GuideStage guide;
+  DeformStage deformation;
+  std::optional<TextureResult> texture;
+  // Stage 6: the result in metres (gg/pipeline/export_garment.h): template unit, placement, the
+  // placed garment ready for export (normals, welded index) and the image camera of that frame.
+  UnitChoice template_unit;
+  MetricPlacement placement;
+  ExportMesh garment;
+  PixelFromXy pixel_from_xy = PixelFromXy::Zero();
+  nlohmann::json fit;  // silhouette_iou (placed garment through pixel_from_xy) and texture_mae
+  std::vector<std::string> warnings;
+};
+
+// Runs stages 1-6 and measures the fit; writes nothing but scratch files under `scratch`.
+GenerateResult run_generate(const GenerateOptions& options, const std::filesystem::path& scratch);
+
+// The report.json object of a result.
+nlohmann::json generate_report(const GenerateOptions& options, const GenerateResult& result);
+
+// Writes every output of generate into `dir` (see the README), each file once; `report` gains the
+// list of files written.
+void write_generate_outputs(const std::filesystem::path& dir, const GenerateOptions& options,
+                            const GenerateResult& result, nlohmann::json& report);
 
 // Runs the whole pipeline and writes DIR (see the README). Everything is written into a
 // temporary directory beside DIR first and moved into place at the end, so a failed run leaves

@@ -29,9 +29,13 @@ TriMesh builtin_template(const std::string& name) {
   throw InvalidInputError(fmt::format("unknown template '{}' (built-in: {}; or a mesh file)", name, list));
 }
 
-TriMesh load_template(const std::string& spec) {
+bool is_builtin_template(const std::string& spec) {
   const auto& names = builtin_template_names();
-  if (std::find(names.begin(), names.end(), spec) != names.end()) return builtin_template(spec);
+  return std::find(names.begin(), names.end(), spec) != names.end();
+}
+
+TriMesh load_template(const std::string& spec) {
+  if (is_builtin_template(spec)) return builtin_template(spec);
   return read_mesh(spec);
 }
 

@@ -103,9 +103,14 @@ cv::Mat make_contact_sheet(const std::vector<cv::Mat>& images,
   for (int i = 0; i < n; ++i) {
     const int r = i / cols, c = i % cols;
     images[i].copyTo(sheet(cv::Rect(c * w, r * (h + label_h), w, h)));
-    if (i < int(labels.size()))
+    if (i < int(labels.size())) {
+      // Shrink a label that would run into the next cell.
+      int baseline = 0;
+      const double text_w = cv::getTextSize(labels[i], cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width;
+      const double fit = std::min(scale, scale * (w - 8) / std::max(text_w, 1.0));
       cv::putText(sheet, labels[i], cv::Point(c * w + 4, r * (h + label_h) + h + int(label_h * 0.75)),
-                  cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+                  cv::FONT_HERSHEY_SIMPLEX, fit, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    }
   }
   return sheet;
 }

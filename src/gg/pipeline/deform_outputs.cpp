@@ -1,4 +1,4 @@
-#include "gg/eval/deform_report.h"
+#include "gg/pipeline/deform_outputs.h"
 
 #include <fmt/core.h>
 
@@ -8,6 +8,8 @@
 #include "gg/eval/plot_svg.h"
 #include "gg/io/image_io.h"
 #include "gg/io/obj.h"
+#include "gg/pipeline/export_garment.h"
+#include "gg/pipeline/garment_files.h"
 #include "gg/render/pictures.h"
 
 namespace gg {
@@ -26,12 +28,35 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   j["openings"] = r.num_openings;
   j["opening_ratio_relative"] = r.opening_ratio;
   if (!r.history.empty()) {
-    j["final_loss"] = r.history.back().terms;
-    j["final_loss"]["total"] = r.history.back().total;
+    // Only the loss terms (the log also records diagnostics such as the Chamfer "scale" and the
+    // "skipped" guide-sample fraction, which are not losses).
+    j["loss_terms"] = nlohmann::json::object();
+    for (const auto& [name, value] : r.history.back().terms)
+      if (config.weights.count(name)) j["loss_terms"][name] = value;
+    j["loss_terms"]["total"] = r.history.back().total;
   }
   j["timings_s"] = r.timings;
   j["config"] = to_json(config);
   return j;
+}
+
+std::string loss_plot_svg(const std::vector<IterationLog>& history) {
+  std::map<std::string, PlotSeries> series;
+  for (const IterationLog& log : history) {
+    for (const auto& [name, value] : log.terms) {
+      if (name == "scale" || name == "skipped") continue;
+      auto& s = series[name];
+      s.name = name;
+      s.values.resize(std::size_t(log.iteration), 0.0);
+      s.values.push_back(value);
+    }
+    auto& total = series["total (weighted)"];
+    total.name = "total (weighted)";
+    total.values.push_back(log.total);
+  }
+  std::vector<PlotSeries> list;
+  for (auto& [name, s] : series) list.push_back(std::move(s));
+  return plot_series_svg(list, "deformation losses (unweighted terms)");
 }
 
 namespace {
@@ -70,32 +95,25 @@ void write_before_after_renders(const std::filesystem::path& dir, const TriMesh&
 
 void write_deform_outputs(const std::filesystem::path& dir, const TriMesh& templ,
                           const TriMesh& guide, const DeformResult& r, const DeformConfig& config,
-                          const nlohmann::json& extra) {
+                          const nlohmann::json& extra, const std::vector<std::string>& formats) {
   make_directory(dir);
   TriMesh out = templ;
   out.V = r.V;
-  write_obj(out, dir / "garment.obj");
+  const ExportMesh mesh = prepare_export_mesh(out);
+  GarmentFiles files;
+  files.formats = formats;
+  files.meters_per_unit = 1.0;  // unknown: the guide's units; USD readers assume metres
+  files.mesh_extras = {{"garmentgen", {{"version", GG_VERSION}, {"units", "the guide's"},
+                                       {"welded_vertices", mesh.welded_vertices},
+                                       {"openings", named_openings(mesh)}}}};
+  const std::vector<std::string> written = write_garment_files(dir, "garment", mesh, files);
 
   nlohmann::json report = deform_report(templ, out, r, config);
   for (const auto& [k, v] : extra.items()) report[k] = v;
+  report["files"] = written;
   write_text_file(dir / "report.json", report.dump(2) + "\n");
 
-  std::map<std::string, PlotSeries> series;
-  for (const IterationLog& log : r.history) {
-    for (const auto& [name, value] : log.terms) {
-      if (name == "scale" || name == "skipped") continue;
-      auto& s = series[name];
-      s.name = name;
-      s.values.resize(std::size_t(log.iteration), 0.0);
-      s.values.push_back(value);
-    }
-    auto& total = series["total (weighted)"];
-    total.name = "total (weighted)";
-    total.values.push_back(log.total);
-  }
-  std::vector<PlotSeries> list;
-  for (auto& [name, s] : series) list.push_back(std::move(s));
-  write_text_file(dir / "loss.svg", plot_series_svg(list, "deformation losses (unweighted terms)"));
+  write_text_file(dir / "loss.svg", loss_plot_svg(r.history));
   write_before_after_renders(dir / "renders", templ, guide, r.V);
 }
 
