@@ -1,7 +1,5 @@
 #include "gg/pipeline/generate.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <system_error>
 
@@ -12,11 +10,13 @@
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/core/process.h"
+#include "gg/core/staging_dir.h"
 #include "gg/deform/deform.h"
 #include "gg/eval/silhouette.h"
 #include "gg/guide/fit_mesh_to_mask.h"
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
+#include "gg/guide/mask_command.h"
 #include "gg/guide/segment.h"
 #include "gg/io/gltf.h"
 #include "gg/io/image_io.h"
@@ -47,52 +47,6 @@ DeformConfig GenerateOptions::default_generate_config() {
 }
 
 namespace {
-
-// A temporary directory beside `out`, removed unless released.
-class StagingDir {
- public:
-  explicit StagingDir(const fs::path& out) {
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    path_ = parent / fmt::format(".{}.partial-{}", out.filename().string(), long(getpid()));
-    fs::remove_all(path_, ec);
-    if (!fs::create_directory(path_, ec) || ec) {
-      throw IoError(fmt::format("{}: cannot create output directory", out.string()));
-    }
-  }
-  ~StagingDir() {
-    if (!released_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  // Moves the staged files into `out` (created if needed; same-named entries are replaced).
-  void commit(const fs::path& out) {
-    std::error_code ec;
-    if (!fs::exists(out)) {
-      fs::rename(path_, out, ec);
-      if (!ec) {
-        released_ = true;
-        return;
-      }
-    }
-    fs::create_directories(out, ec);
-    for (const auto& entry : fs::directory_iterator(path_)) {
-      const fs::path dest = out / entry.path().filename();
-      fs::remove_all(dest, ec);
-      fs::rename(entry.path(), dest, ec);
-      if (ec) throw IoError(fmt::format("{}: cannot write ({})", dest.string(), ec.message()));
-    }
-    fs::remove_all(path_, ec);
-    released_ = true;
-  }
-
- private:
-  fs::path path_;
-  bool released_ = false;
-};
 
 // Mean absolute error (RGB in [0, 1]) between the textured result rendered in the image's own
 // camera and the image, over the pixels inside both the garment mask and the render.
@@ -141,12 +95,21 @@ MaskStage garment_mask(const GenerateOptions& o, const GarmentImage& image) {
       throw InvalidInputError(fmt::format("{}: the mask covers less than 0.5% of the image", o.mask.string()));
     }
   } else {
-    SegmentResult seg = segment_garment(image, {.sketch = o.sketch});
+    SegmentResult seg = !o.mask_cmd.empty()
+                            ? run_mask_command(o.mask_cmd, o.image, image.bgr.size(), o.mask_timeout_s)
+                            : segment_garment(image, {.sketch = o.sketch});
     m.mask = std::move(seg.mask);
     m.method = std::move(seg.method);
     m.warnings = std::move(seg.warnings);
+    m.confidence = seg.confidence;
+    for (const auto& c : seg.candidates) {
+      m.candidates.push_back({{"name", c.name},
+                              {"score", c.score},
+                              {"compactness", c.compactness},
+                              {"edge_support", c.edge_support}});
+    }
   }
-  info("generate: mask by {} ({} x {} px)", m.method, m.mask.cols, m.mask.rows);
+  info("generate: mask by {} ({} x {} px, confidence {:.2f})", m.method, m.mask.cols, m.mask.rows, m.confidence);
   return m;
 }
 
@@ -214,8 +177,21 @@ DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const
   const double f = std::min(1.0, double(o.silhouette_side) / std::max(mask.cols, mask.rows));
   cv::resize(mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
   fit.pixel_from_xy = scale_pixel_from_xy(guide.pixel_from_xy, f);
+  IterationCallback on_iteration;
+  if (o.on_progress) {
+    on_iteration = [&](const IterationLog& log, const MatX3d& V, const MatX3i& F) {
+      const int n = std::max(1, o.deform.iterations);
+      o.on_progress({.stage = "deform",
+                     .fraction = 0.12 + 0.73 * double(log.iteration + 1) / n,
+                     .iteration = log.iteration + 1,
+                     .iterations = n,
+                     .log = &log,
+                     .V = &V,
+                     .F = &F});
+    };
+  }
   DeformStage d;
-  d.result = deform_to_guide(templ, guide.mesh, o.deform, fit);
+  d.result = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration);
   d.garment = templ;
   d.garment.V = d.result.V;
   return d;
@@ -243,14 +219,23 @@ std::optional<TextureResult> texture_garment(const GenerateOptions& o, const Tri
 }
 
 GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
+  // Fractions of the whole run at which each stage starts (the deformation dominates).
+  auto stage_started = [&](const char* stage, double fraction) {
+    if (o.on_progress) o.on_progress({.stage = stage, .fraction = fraction});
+  };
   GenerateResult g;
+  stage_started("mask", 0.0);
   g.image = load_garment_image(o.image);
   g.mask = garment_mask(o, g.image);
+  stage_started("template", 0.04);
   g.templ = choose_template(o, g.mask.mask);
+  stage_started("guide", 0.08);
   g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
+  stage_started("deform", 0.12);
   g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
   const TriMesh& garment = g.deformation.garment;
   const PixelFromXy& A = g.guide.pixel_from_xy;
+  if (o.texture_size > 0 && garment.has_uvs()) stage_started("texture", 0.85);
   g.texture = texture_garment(o, garment, g.image, g.mask.mask, A, scratch);
 
   // Stage 6: metres and the placement convention; the image camera follows the garment.
@@ -296,6 +281,8 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
       "pixel (origin top-left, y down) = pixel_from_xy * (x, y, 1) of a result vertex (metres)";
   if (!o.mask.empty()) put_path(j, "mask_file", o.mask);
   j["mask_method"] = g.mask.method;
+  j["mask_confidence"] = g.mask.confidence;
+  if (!g.mask.candidates.is_null()) j["mask_candidates"] = g.mask.candidates;
   j["template"] = g.templ.name;
   if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
   if (!g.templ.ranking.is_null()) j["template_ranking"] = g.templ.ranking;
@@ -401,15 +388,23 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
     throw InvalidInputError("generate: give either --guide or --guide-cmd, not both");
   }
+  if (!o.mask.empty() && !o.mask_cmd.empty()) {
+    throw InvalidInputError("generate: give either --mask or --mask-cmd, not both");
+  }
   StagingDir stage(o.out);
-  const fs::path scratch = stage.path() / ".scratch";
-  fs::create_directories(scratch);
-  const GenerateResult g = run_generate(o, scratch);
-  std::error_code ec;
-  fs::remove_all(scratch, ec);
+  const GenerateResult g = stage.run([&] {
+    const fs::path scratch = stage.path() / ".scratch";
+    fs::create_directories(scratch);
+    GenerateResult result = run_generate(o, scratch);
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+    return result;
+  });
+  if (o.on_progress) o.on_progress({.stage = "export", .fraction = 0.95});
   nlohmann::json report = generate_report(o, g);
-  write_generate_outputs(stage.path(), o, g, report);
-  stage.commit(o.out);
+  stage.run([&] { write_generate_outputs(stage.path(), o, g, report); });
+  stage.publish();
+  if (o.on_progress) o.on_progress({.stage = "done", .fraction = 1.0});
   for (const auto& w : g.warnings) warn("{}", w);
   return report;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,9 +23,24 @@
 
 namespace gg {
 
+// One progress report of generate, for machine-readable progress (the studio's job runner): the
+// stage that starts or runs, the fraction of the whole run done (0..1), and during the deformation
+// the iteration, its loss terms and the working mesh (shared frame, see IterationCallback).
+struct GenerateProgress {
+  std::string stage;  // mask, template, guide, deform, texture, export, done
+  double fraction = 0.0;
+  int iteration = -1;  // 1-based during "deform", -1 otherwise
+  int iterations = 0;
+  const IterationLog* log = nullptr;  // during "deform"
+  const MatX3d* V = nullptr;          // during "deform"
+  const MatX3i* F = nullptr;          // during "deform"
+};
+
 struct GenerateOptions {
   std::filesystem::path image;
   std::filesystem::path mask;   // optional user mask
+  std::string mask_cmd;         // optional external segmenter, with {image} {out}
+  double mask_timeout_s = 600.0;
   bool sketch = false;          // the image is a line drawing
   std::string template_spec = "auto";  // a built-in name, a mesh file, or "auto"
   std::filesystem::path guide;  // optional user guide mesh
@@ -47,14 +63,18 @@ struct GenerateOptions {
   // Mesh files written: any of "obj", "glb", "ply", "usda" (parse_mesh_formats).
   std::vector<std::string> formats = {"obj", "glb"};
   std::filesystem::path out;
+  // Called at the start of every stage and after every deformation iteration (optional).
+  std::function<void(const GenerateProgress&)> on_progress;
 
   static DeformConfig default_generate_config();
 };
 
-// Stage 1: the garment mask (a user mask file, or segmentation of the image).
+// Stage 1: the garment mask (a user mask file, an external segmenter, or segmentation).
 struct MaskStage {
   cv::Mat mask;        // 8-bit, 0 or 255, the image's resolution
   std::string method;  // how it was made ("mask file", "alpha", "keying+grabcut", ...)
+  double confidence = 1.0;  // the segmentation's confidence (1 for a mask file)
+  nlohmann::json candidates;  // the segmentation's candidates [{name, score, compactness, edge_support}]
   std::vector<std::string> warnings;
 };
 MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image);
