@@ -36,6 +36,11 @@ target_link_libraries(gg_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFI
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(CSV_LIBRARY csv REQUIRED)
+add_library(gg_libcsv INTERFACE)
+target_include_directories(gg_libcsv SYSTEM INTERFACE ${CSV_INCLUDE_DIR})
+target_link_libraries(gg_libcsv INTERFACE ${CSV_LIBRARY})
 
 add_library(gg_warnings INTERFACE)
 target_compile_options(gg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-declarations
@@ -73,11 +78,12 @@ gg_module(guide DEPS gg_geometry gg_io)
 gg_module(texture DEPS gg_render gg_io)
 gg_module(eval DEPS gg_deform gg_render gg_io)
 gg_module(pipeline DEPS gg_eval gg_guide gg_texture gg_deform)
+gg_module(batch DEPS gg_io gg_libcsv)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(garmentgen PRIVATE gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+target_link_libraries(garmentgen PRIVATE gg_batch gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 
 if(GG_BUILD_TESTS)
   enable_testing()

@@ -24,6 +24,13 @@ gg_test_module(eval)
 gg_test_module(guide)
 gg_test_module(texture gg_eval)
 gg_test_module(pipeline)
+gg_test_module(batch)
+# The batch tests also run the real binary (local batches, kill and resume) and, with label slurm,
+# a real single-node Slurm started by tests/batch/slurm_test.sh.
+target_compile_definitions(gg_test_batch PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+add_dependencies(gg_test_batch garmentgen)
+add_test(NAME batch.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch/slurm_test.sh $<TARGET_FILE:garmentgen>)
+set_tests_properties(batch.slurm PROPERTIES LABELS "slurm;batch" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_srcs)
   add_executable(gg_test_cli ${cli_srcs})

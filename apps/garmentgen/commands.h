@@ -15,5 +15,6 @@ void register_generate(CLI::App& app);
 void register_inflate(CLI::App& app);
 void register_texture(CLI::App& app);
 void register_paint(CLI::App& app);
+void register_batch(CLI::App& app);
 
 }  // namespace gg::cli

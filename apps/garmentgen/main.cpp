@@ -3,10 +3,12 @@
 #include <exception>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 #include "commands.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/parallel.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -17,8 +19,16 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options such as --quiet may follow the subcommand
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "Print nothing but errors")->configurable(false);
+  int threads = 0;
+  app.add_option("--threads", threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 4096))
+      ->configurable(false);
   app.parse_complete_callback([&] {
     if (quiet) gg::set_verbosity(gg::Verbosity::kQuiet);
+    if (threads > 0) {
+      gg::set_num_threads(threads);
+      cv::setNumThreads(threads);
+    }
   });
 
   gg::cli::register_inspect(app);
@@ -30,6 +40,7 @@ int main(int argc, char** argv) {
   gg::cli::register_inflate(app);
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
+  gg::cli::register_batch(app);
 
   try {
     app.parse(argc, argv);

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <thread>
 
 #include <fmt/core.h>
 
@@ -158,6 +160,169 @@ void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
     throw InvalidInputError(fmt::format("{}: '{}' failed (exit {}){}{}", what, argv[0], r.exit_code,
                                         last.empty() ? "" : ": ", last));
   }
+}
+
+std::string describe(const ExitStatus& s) {
+  if (s.signal == 0) return fmt::format("exit {}", s.exit_code);
+  const char* name = sigabbrev_np(s.signal);
+  return name ? fmt::format("killed by SIG{}", name) : fmt::format("killed by signal {}", s.signal);
+}
+
+namespace {
+
+ExitStatus decode_status(int status) {
+  ExitStatus s;
+  if (WIFEXITED(status)) s.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) s.signal = WTERMSIG(status);
+  return s;
+}
+
+// Opens a file for the child's output before forking, so that failures are reported in the
+// caller (an IoError naming the file) rather than lost in the child.
+int open_output(const std::filesystem::path& path) {
+  if (path.empty()) return open("/dev/null", O_WRONLY | O_CLOEXEC);
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
+  return fd;
+}
+
+}  // namespace
+
+ChildProcess ChildProcess::start(const std::vector<std::string>& argv, const SpawnOptions& options) {
+  if (argv.empty()) throw InvalidInputError("empty command");
+  const int out_fd = open_output(options.stdout_path);
+  int err_fd = -1;
+  try {
+    err_fd = open_output(options.stderr_path);
+  } catch (...) {
+    close(out_fd);
+    throw;
+  }
+  // The child reports a failed chdir/exec through this pipe (closed by a successful exec).
+  int report[2];
+  if (pipe2(report, O_CLOEXEC) != 0) {
+    close(out_fd);
+    close(err_fd);
+    throw IoError("cannot create a pipe for the child process");
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    const int e = errno;
+    close(out_fd), close(err_fd), close(report[0]), close(report[1]);
+    throw IoError(fmt::format("{}: cannot start ({})", argv[0], std::strerror(e)));
+  }
+  if (pid == 0) {
+    setpgid(0, 0);
+    if (options.end_with_parent) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+    }
+    // The caller may have blocked or ignored signals; the program starts with the defaults.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGCHLD}) signal(sig, SIG_DFL);
+    const int in_fd = open("/dev/null", O_RDONLY);
+    dup2(in_fd, STDIN_FILENO);
+    dup2(out_fd, STDOUT_FILENO);
+    dup2(err_fd, STDERR_FILENO);
+    int step = 0;  // 0: chdir, 1: exec
+    if (!options.cwd.empty() && chdir(options.cwd.c_str()) != 0) {
+      const int e[2] = {step, errno};
+      (void)!write(report[1], e, sizeof e);
+      _exit(127);
+    }
+    for (const auto& [k, v] : options.env) setenv(k.c_str(), v.c_str(), 1);
+    step = 1;
+    execvp(args[0], args.data());
+    const int e[2] = {step, errno};
+    (void)!write(report[1], e, sizeof e);
+    _exit(127);
+  }
+  close(out_fd);
+  close(err_fd);
+  close(report[1]);
+  int e[2] = {0, 0};
+  ssize_t got;
+  do {
+    got = read(report[0], e, sizeof e);
+  } while (got < 0 && errno == EINTR);
+  close(report[0]);
+  ChildProcess c;
+  c.pid_ = pid;
+  if (got == static_cast<ssize_t>(sizeof e)) {
+    c.wait();
+    if (e[0] == 0) {
+      throw IoError(fmt::format("{}: cannot change into the directory ({})", options.cwd.string(),
+                                std::strerror(e[1])));
+    }
+    throw IoError(fmt::format("{}: cannot run ({})", argv[0], std::strerror(e[1])));
+  }
+  return c;
+}
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(std::exchange(other.pid_, -1)), status_(std::exchange(other.status_, std::nullopt)) {}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
+  if (this != &other) {
+    if (running()) {
+      signal_group(SIGKILL);
+      wait();
+    }
+    pid_ = std::exchange(other.pid_, -1);
+    status_ = std::exchange(other.status_, std::nullopt);
+  }
+  return *this;
+}
+
+ChildProcess::~ChildProcess() {
+  if (running()) {
+    signal_group(SIGKILL);
+    wait();
+  }
+}
+
+std::optional<ExitStatus> ChildProcess::poll() {
+  if (status_ || pid_ <= 0) return status_;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) status_ = decode_status(status);
+  return status_;
+}
+
+ExitStatus ChildProcess::wait() {
+  if (status_) return *status_;
+  int status = 0;
+  pid_t r;
+  do {
+    r = waitpid(pid_, &status, 0);
+  } while (r < 0 && errno == EINTR);
+  status_ = r == pid_ ? decode_status(status) : ExitStatus{};
+  return *status_;
+}
+
+void ChildProcess::signal_group(int sig) {
+  // Only while the leader is unreaped: after that its pid (and so the group id) may be reused.
+  if (!running()) return;
+  kill(-pid_, sig);
+  kill(pid_, sig);
+}
+
+ExitStatus ChildProcess::terminate(double grace_s) {
+  if (!running()) return status_ ? *status_ : ExitStatus{};
+  signal_group(SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (poll()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  signal_group(SIGKILL);
+  return wait();
 }
 
 }  // namespace gg

@@ -4,8 +4,13 @@
 // and its stderr captured.
 #pragma once
 
+#include <sys/types.h>
+
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gg {
@@ -34,5 +39,57 @@ ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s
 // line>" (or "... timed out after T s") unless it exits with 0.
 void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
                          const std::string& what);
+
+// A child program running alongside the caller (the batch runner keeps several at once). It gets
+// its own process group, so signals meant for the caller's terminal do not reach it and the whole
+// group can be ended at once; with end_with_parent it also receives SIGTERM when the caller dies,
+// even by SIGKILL (Linux PR_SET_PDEATHSIG), so no child outlives a killed caller.
+struct SpawnOptions {
+  std::filesystem::path cwd;          // working directory; empty: the caller's
+  std::filesystem::path stdout_path;  // truncated and written; empty: /dev/null
+  std::filesystem::path stderr_path;  // truncated and written; empty: /dev/null
+  std::vector<std::pair<std::string, std::string>> env;  // set (or overridden) in the child
+  bool end_with_parent = true;
+};
+
+struct ExitStatus {
+  int exit_code = -1;  // 0..255 when the program exited, -1 when a signal ended it
+  int signal = 0;      // the signal that ended it, 0 when it exited
+  bool ok() const { return exit_code == 0; }
+};
+
+// "exit 3" or "killed by SIGKILL".
+std::string describe(const ExitStatus& s);
+
+class ChildProcess {
+ public:
+  // Starts argv[0] (looked up on PATH). Throws IoError when it cannot be started (the program
+  // does not exist, is not executable, or cwd/output files cannot be opened).
+  static ChildProcess start(const std::vector<std::string>& argv, const SpawnOptions& options = {});
+
+  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess& operator=(ChildProcess&& other) noexcept;
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  // A child still running is killed (its whole group, SIGKILL) and reaped.
+  ~ChildProcess();
+
+  pid_t pid() const { return pid_; }
+  bool running() const { return pid_ > 0 && !status_; }
+  // Non-blocking: the exit status once the child has ended (reaped on the first such call).
+  std::optional<ExitStatus> poll();
+  // Blocks until the child ends.
+  ExitStatus wait();
+  // Sends sig to the child's process group (the child and what it started); nothing once the
+  // child has been reaped.
+  void signal_group(int sig);
+  // SIGTERM to the group, then SIGKILL if it has not ended after grace_s seconds; waits.
+  ExitStatus terminate(double grace_s);
+
+ private:
+  ChildProcess() = default;
+  pid_t pid_ = -1;
+  std::optional<ExitStatus> status_;
+};
 
 }  // namespace gg
