@@ -40,6 +40,11 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 include(cmake/web.cmake)  # the three.js viewer bundle (web/) and gg_embed_file
+find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(CSV_LIBRARY csv REQUIRED)
+add_library(gg_libcsv INTERFACE)
+target_include_directories(gg_libcsv SYSTEM INTERFACE ${CSV_INCLUDE_DIR})
+target_link_libraries(gg_libcsv INTERFACE ${CSV_LIBRARY})
 
 add_library(gg_warnings INTERFACE)
 target_compile_options(gg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-declarations
@@ -83,11 +88,12 @@ if(GG_HAVE_WEB_VIEWER)
 endif()
 gg_module(sim DEPS gg_geometry gg_render gg_io)
 gg_module(serve DEPS gg_pipeline gg_sim PkgConfig::HTTPLIB)
+gg_module(batch DEPS gg_io gg_libcsv)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(garmentgen PRIVATE gg_serve gg_sim gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+target_link_libraries(garmentgen PRIVATE gg_serve gg_sim gg_batch gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 
 include(web/studio/studio.cmake)
 
