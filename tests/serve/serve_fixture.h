@@ -72,7 +72,7 @@ inline void expect_error(const httplib::Result& r, int status, const std::string
   ASSERT_TRUE(j.is_object()) << what << ": " << r->body;
   ASSERT_TRUE(j.contains("error") && j["error"].is_string()) << what << ": " << r->body;
   EXPECT_FALSE(j["error"].get<std::string>().empty()) << what;
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << what;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json; charset=utf-8") << what;
 }
 
 // Polls GET /api/jobs/{id} until `pred` holds or `seconds` pass; returns the last state.

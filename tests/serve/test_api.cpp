@@ -4,6 +4,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstring>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "gg/pipeline/example_image.h"
@@ -62,7 +64,11 @@ TEST(ServeApi, PageAndStaticFiles) {
   r = c->Get("/static/studio.js");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
-  EXPECT_EQ(r->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/javascript; charset=utf-8");
+  // Served uncompressed even to a client that asks for Brotli (cpp-httplib's Brotli is slow).
+  r = c->Get("/static/studio.js", {{"Accept-Encoding", "gzip, deflate, br"}});
+  ASSERT_TRUE(r);
+  EXPECT_FALSE(r->has_header("Content-Encoding"));
   std::ofstream(d / "secret.txt") << "secret";
   expect_error(c->Get("/static/../secret.txt"), 404, "static ..");
   expect_error(c->Get("/static/..%2Fsecret.txt"), 404, "static encoded ..");
@@ -137,6 +143,13 @@ TEST(ServeApi, PathParameters) {
   expect_error(c->Get(files + "garment.glb"), 404, "not made yet");
   expect_error(c->Get("/api/templates/..%2F..%2Fx/thumbnail.png"), 404, "template traversal");
   expect_error(c->Get("/api/templates/ballgown/thumbnail.png"), 404, "unknown template");
+  expect_error(c->Post("/api/jobs/" + id + "/cloth"), 409, "cloth of a job that is not done");
+  expect_error(c->Post("/api/jobs/0123456789abcdef/cloth"), 404, "cloth of an unknown job");
+  expect_error(c->Get("/api/cloth/..%2F..%2Fx/frames"), 404, "session traversal");
+  expect_error(c->Get("/api/cloth/nope/frames"), 400, "bad session id");
+  expect_error(c->Get("/api/cloth/0123456789abcdef"), 404, "unknown session");
+  expect_error(c->Post("/api/cloth/0123456789abcdef/grab", R"({"vertex": 1, "target": [0, 0, 0]})", "application/json"),
+               404, "grab in an unknown session");
 }
 
 TEST(ServeApi, HostAndOriginChecks) {
@@ -327,6 +340,44 @@ TEST(ServeApi, GenerateJobStreamsProgressAndPersists) {
     r = c->Get("/api/jobs/" + id + "/files/report.json");
     ASSERT_TRUE(r);
     EXPECT_EQ(json::parse(r->body)["template"], "tshirt");
+
+    // Touch the cloth: a session, its frame stream (left mid-stream), grabs good and bad.
+    r = c->Post("/api/jobs/" + id + "/cloth");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 201) << r->body;
+    const json session = json::parse(r->body);
+    const std::string sid = session["session"];
+    const int n = session["vertices"];
+    ASSERT_GT(n, 100);
+    std::string bytes;
+    auto sc = s.client();
+    EXPECT_FALSE(sc->Get("/api/cloth/" + sid + "/frames", [&](const char* data, size_t len) {
+      bytes.append(data, len);
+      return bytes.size() < 3 * (16 + 12 * std::size_t(n));  // three frames, then hang up
+    }));
+    ASSERT_GE(bytes.size(), 3 * (16 + 12 * std::size_t(n)));
+    std::uint32_t header[2];
+    std::memcpy(header, bytes.data(), sizeof header);
+    EXPECT_EQ(header[1], std::uint32_t(n));
+    const std::string grab = "/api/cloth/" + sid + "/grab";
+    expect_error(c->Post(grab, "not json", "application/json"), 400, "grab not JSON");
+    expect_error(c->Post(grab, R"({"vertex": 1})", "application/json"), 400, "grab without target");
+    expect_error(c->Post(grab, R"({"vertex": 1, "target": [0, "a", 0]})", "application/json"), 400, "grab bad target");
+    expect_error(c->Post(grab, json{{"vertex", n}, {"target", {0, 0, 0}}}.dump(), "application/json"), 400,
+                 "grab vertex out of range");
+    r = c->Post(grab, R"({"vertex": 3, "target": [0.1, 0.2, 0.3]})", "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << r->body;
+    r = c->Get("/api/cloth/" + sid);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(json::parse(r->body)["grabbed"], 3);
+    r = c->Post("/api/cloth/" + sid + "/release");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    r = c->Delete("/api/cloth/" + sid);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    expect_error(c->Get("/api/cloth/" + sid), 404, "deleted session");
   }
   // A new server on the same workspace shows the finished job and its files.
   RunningServer s2(o);

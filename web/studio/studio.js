@@ -193,7 +193,15 @@ function showJob(j) {
 
 // ---------------------------------------------------------------- viewer
 const canvas = $('viewer');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+// Multisampling only on a real GPU: a software renderer (SwiftShader) draws several times slower with it.
+function softwareGL() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+  const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+  if (gl) gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|software/i.test(name);
+}
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareGL(), preserveDrawingBuffer: true });
 studio.webgl = !!renderer.getContext();
 renderer.setPixelRatio(1);
 const scene = new THREE.Scene();

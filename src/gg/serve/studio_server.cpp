@@ -15,6 +15,8 @@
 #include "gg/core/log.h"
 #include "gg/pipeline/template_library.h"
 #include "gg/render/pictures.h"
+#include "gg/io/mesh_io.h"
+#include "gg/serve/cloth_session.h"
 #include "gg/serve/job_store.h"
 #include "gg/serve/safe_name.h"
 #include "gg/serve/sniff_type.h"
@@ -35,27 +37,32 @@ bool is_loopback_host(const std::string& host) {
 
 namespace {
 
+// Content types carry a charset parameter on purpose: cpp-httplib compresses only the bare types
+// (and picks Brotli at its slowest quality, seconds for a large body), which a loopback server
+// does not need.
+constexpr const char* kJson = "application/json; charset=utf-8";
+
 // One line of JSON: {"error": "..."} (newlines in messages become spaces).
 void send_error(httplib::Response& res, int status, std::string message) {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
   res.status = status;
-  res.set_content(json{{"error", message}}.dump() + "\n", "application/json");
+  res.set_content(json{{"error", message}}.dump() + "\n", kJson);
 }
 
 void send_json(httplib::Response& res, const json& j, int status = 200) {
   res.status = status;
-  res.set_content(j.dump() + "\n", "application/json");
+  res.set_content(j.dump() + "\n", kJson);
 }
 
 std::string mime_type(const fs::path& p) {
   static const std::map<std::string, std::string> kTypes = {
-      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-      {".css", "text/css; charset=utf-8"},   {".json", "application/json"},
+      {".html", "text/html; charset=utf-8"}, {".js", "application/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},   {".json", "application/json; charset=utf-8"},
       {".png", "image/png"},                 {".jpg", "image/jpeg"},
-      {".svg", "image/svg+xml"},             {".glb", "model/gltf-binary"},
+      {".svg", "image/svg+xml; charset=utf-8"},             {".glb", "model/gltf-binary"},
       {".obj", "model/obj"},                 {".mtl", "model/mtl"},
-      {".map", "application/json"},          {".wasm", "application/wasm"},
+      {".map", "application/json; charset=utf-8"},          {".wasm", "application/wasm"},
       {".txt", "text/plain; charset=utf-8"}};
   const auto it = kTypes.find(p.extension().string());
   return it == kTypes.end() ? "application/octet-stream" : it->second;
@@ -85,6 +92,7 @@ struct StudioServer::Impl {
   ServeOptions options;
   httplib::Server server;
   JobStore jobs;
+  ClothSessions cloth;
   std::atomic<bool> stopping{false};
 
   std::mutex templates_mutex;
@@ -95,7 +103,8 @@ struct StudioServer::Impl {
       : options(std::move(o)),
         jobs(JobStoreOptions{.workspace = options.workspace,
                              .garmentgen = options.garmentgen,
-                             .max_queued = options.max_queued}) {
+                             .max_queued = options.max_queued}),
+        cloth(options.max_cloth_sessions, 30.0) {
     setup();
   }
 
@@ -127,6 +136,20 @@ struct StudioServer::Impl {
   void post_job(const httplib::Request& req, httplib::Response& res);
   void job_events(const httplib::Request& req, httplib::Response& res);
   void job_file(const httplib::Request& req, httplib::Response& res);
+  void start_cloth(const httplib::Request& req, httplib::Response& res);
+  void cloth_frames(const httplib::Request& req, httplib::Response& res);
+  void cloth_grab(const httplib::Request& req, httplib::Response& res);
+  // The session named in the path, or an error answer and nullptr.
+  std::shared_ptr<ClothSession> session_of(const httplib::Request& req, httplib::Response& res) {
+    const std::string sid = req.matches[1].str();
+    if (!is_job_id(sid)) {
+      send_error(res, 400, fmt::format("'{}' is not a cloth session id (16 hexadecimal digits)", sid.substr(0, 40)));
+      return nullptr;
+    }
+    auto s = cloth.get(sid);
+    if (!s) send_error(res, 404, fmt::format("no cloth session {}", sid));
+    return s;
+  }
   bool check_job_id(const std::string& id, httplib::Response& res) {
     if (!is_job_id(id)) {
       send_error(res, 400, fmt::format("'{}' is not a job id (16 hexadecimal digits)", id.substr(0, 40)));
@@ -222,6 +245,26 @@ void StudioServer::Impl::setup() {
   });
   s.Get("/api/jobs/([^/]+)/events", [this](const httplib::Request& req, httplib::Response& res) { job_events(req, res); });
   s.Get("/api/jobs/([^/]+)/files/(.+)", [this](const httplib::Request& req, httplib::Response& res) { job_file(req, res); });
+
+  // --- touch the cloth ---
+  s.Post("/api/jobs/([^/]+)/cloth", [this](const httplib::Request& req, httplib::Response& res) { start_cloth(req, res); });
+  s.Get("/api/cloth/([^/]+)/frames", [this](const httplib::Request& req, httplib::Response& res) { cloth_frames(req, res); });
+  s.Post("/api/cloth/([^/]+)/grab", [this](const httplib::Request& req, httplib::Response& res) { cloth_grab(req, res); });
+  s.Post("/api/cloth/([^/]+)/release", [this](const httplib::Request& req, httplib::Response& res) {
+    if (auto session = session_of(req, res)) {
+      session->release();
+      send_json(res, {{"released", true}});
+    }
+  });
+  s.Get("/api/cloth/([^/]+)", [this](const httplib::Request& req, httplib::Response& res) {
+    if (auto session = session_of(req, res)) send_json(res, session->stats());
+  });
+  s.Delete("/api/cloth/([^/]+)", [this](const httplib::Request& req, httplib::Response& res) {
+    if (session_of(req, res)) {
+      cloth.remove(req.matches[1].str());
+      send_json(res, {{"deleted", req.matches[1].str()}});
+    }
+  });
 
   // --- templates ---
   s.Get("/api/templates", [this](const httplib::Request&, httplib::Response& res) { send_json(res, template_list()); });
@@ -360,6 +403,71 @@ void StudioServer::Impl::job_file(const httplib::Request& req, httplib::Response
   }
   res.set_header("Cache-Control", "no-cache");
   res.set_content(std::move(body), mime_type(*file));
+}
+
+void StudioServer::Impl::start_cloth(const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1].str();
+  if (!check_job_id(id, res)) return;
+  const auto job = jobs.get(id);
+  if (!job) {
+    send_error(res, 404, fmt::format("no job {}", id));
+    return;
+  }
+  if ((*job)["status"] != "done") {
+    send_error(res, 409, fmt::format("job {} is {}, not done: nothing to simulate yet", id, (*job)["status"].get<std::string>()));
+    return;
+  }
+  const TriMesh garment = read_mesh(jobs.output_dir(id) / "garment.obj");
+  try {
+    const std::string sid = cloth.create(garment, TriMesh{}, ClothSessionOptions{});
+    json d = cloth.get(sid)->description();
+    d["session"] = sid;
+    send_json(res, d, 201);
+  } catch (const TooManySessionsError& e) {
+    send_error(res, 429, e.what());
+  }
+}
+
+void StudioServer::Impl::cloth_frames(const httplib::Request& req, httplib::Response& res) {
+  auto session = session_of(req, res);
+  if (!session) return;
+  const std::string sid = req.matches[1].str();
+  res.set_header("Cache-Control", "no-cache");
+  std::uint64_t seen = 0;
+  res.set_chunked_content_provider("application/octet-stream",
+                                   [this, session, sid, seen](std::size_t, httplib::DataSink& sink) mutable {
+    if (stopping) return false;
+    const auto frame = session->wait_frame(seen, std::chrono::milliseconds(1000));
+    if (!frame) {
+      if (!cloth.get(sid)) {
+        sink.done();  // the session was closed
+        return true;
+      }
+      return sink.is_writable();
+    }
+    seen = frame->first;
+    return sink.write(frame->second.data(), frame->second.size());
+  });
+}
+
+void StudioServer::Impl::cloth_grab(const httplib::Request& req, httplib::Response& res) {
+  auto session = session_of(req, res);
+  if (!session) return;
+  const json j = json::parse(req.body, nullptr, false);
+  if (!j.is_object() || !j.contains("vertex") || !j["vertex"].is_number_integer() || !j.contains("target") ||
+      !j["target"].is_array() || j["target"].size() != 3 ||
+      !std::all_of(j["target"].begin(), j["target"].end(), [](const json& x) { return x.is_number(); })) {
+    send_error(res, 400, R"(grab expects {"vertex": integer, "target": [x, y, z]})");
+    return;
+  }
+  try {
+    session->grab(j["vertex"].get<int>(), {j["target"][0].get<double>(), j["target"][1].get<double>(),
+                                           j["target"][2].get<double>()});
+  } catch (const InvalidInputError& e) {
+    send_error(res, 400, e.what());
+    return;
+  }
+  send_json(res, {{"grabbed", j["vertex"]}});
 }
 
 StudioServer::StudioServer(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}

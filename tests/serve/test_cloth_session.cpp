@@ -1,0 +1,85 @@
+// The live cloth session behind "touch the cloth": frame encoding, pins without a body, grab and
+// release, and bad grabs refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "gg/core/errors.h"
+#include "gg/pipeline/template_library.h"
+#include "gg/serve/cloth_session.h"
+
+using namespace gg::serve;
+
+namespace {
+
+Eigen::Vector3d vertex_of(const std::string& frame, int v) {
+  float p[3];
+  std::memcpy(p, frame.data() + 16 + 12 * std::size_t(v), sizeof p);
+  return {p[0], p[1], p[2]};
+}
+
+}  // namespace
+
+TEST(ServeCloth, FramesGrabAndRelease) {
+  const gg::TriMesh shirt = gg::builtin_template("tshirt");
+  ClothSession s(shirt, gg::TriMesh{}, ClothSessionOptions{});
+  const auto d = s.description();
+  const int n = d["vertices"].get<int>();
+  ASSERT_GT(n, 100);
+  EXPECT_LE(n, shirt.V.rows());  // welded (a mesh split at UV seams would have fewer)
+  EXPECT_EQ(d["corners"].size(), 3 * std::size_t(shirt.F.rows()));
+  EXPECT_EQ(d["uvs"].size(), 6 * std::size_t(shirt.F.rows()));
+  EXPECT_EQ(d["positions"].size(), 3 * std::size_t(n));
+  EXPECT_FALSE(d["pinned"].empty());  // no body: pinned at the top
+  for (const auto& c : d["corners"]) ASSERT_LT(c.get<int>(), n);
+
+  auto f = s.wait_frame(0, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(f.has_value());
+  ASSERT_EQ(f->second.size(), 16 + 12 * std::size_t(n));
+  std::uint32_t header[2];
+  std::memcpy(header, f->second.data(), sizeof header);
+  EXPECT_EQ(header[0], f->first);
+  EXPECT_EQ(header[1], std::uint32_t(n));
+
+  // The lowest vertex, pulled 15 cm sideways, follows.
+  int low = 0;
+  for (int v = 0; v < n; ++v)
+    if (d["positions"][3 * v + 1].get<double>() < d["positions"][3 * low + 1].get<double>()) low = v;
+  const Eigen::Vector3d start = vertex_of(f->second, low);
+  const Eigen::Vector3d target = start + Eigen::Vector3d(0.15, 0.0, 0.0);
+  s.grab(low, target);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  f = s.wait_frame(f->first, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(f.has_value());
+  EXPECT_LT((vertex_of(f->second, low) - target).norm(), 0.03);
+  EXPECT_EQ(s.stats()["grabbed"].get<int>(), low);
+
+  // Released, it no longer stays at the target.
+  s.release();
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  f = s.wait_frame(f->first, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(f.has_value());
+  EXPECT_GT((vertex_of(f->second, low) - target).norm(), 0.03);
+  EXPECT_EQ(s.stats()["grabbed"].get<int>(), -1);
+  EXPECT_GT(s.stats()["frames"].get<int>(), 10);
+
+  EXPECT_THROW(s.grab(-1, target), gg::InvalidInputError);
+  EXPECT_THROW(s.grab(n, target), gg::InvalidInputError);
+  EXPECT_THROW(s.grab(0, Eigen::Vector3d(NAN, 0, 0)), gg::InvalidInputError);
+  s.stop();
+  EXPECT_FALSE(s.wait_frame(f->first + 1000, std::chrono::milliseconds(100)).has_value());
+}
+
+TEST(ServeCloth, SessionsAreBounded) {
+  const gg::TriMesh shirt = gg::builtin_template("tank-top");
+  ClothSessions sessions(1, 30.0);
+  const std::string a = sessions.create(shirt, gg::TriMesh{}, ClothSessionOptions{});
+  EXPECT_TRUE(sessions.get(a));
+  EXPECT_THROW(sessions.create(shirt, gg::TriMesh{}, ClothSessionOptions{}), TooManySessionsError);
+  EXPECT_TRUE(sessions.remove(a));
+  EXPECT_FALSE(sessions.get(a));
+  EXPECT_FALSE(sessions.remove(a));
+  EXPECT_NO_THROW(sessions.create(shirt, gg::TriMesh{}, ClothSessionOptions{}));
+}
