@@ -77,7 +77,7 @@ ViewVisibility visible_texels(const TriMesh& mesh, const TexelGeometry& g, const
 }
 
 int back_project(const ViewVisibility& vis, const cv::Mat& image, bool only_better,
-                 TexelColors* colors) {
+                 TexelColors* colors, double cosine_power) {
   if (image.type() != CV_8UC3) throw InvalidInputError("back_project: image must be 8-bit BGR");
   int newly = 0;
   for (std::size_t i = 0; i < vis.texel.size(); ++i) {
@@ -85,8 +85,9 @@ int back_project(const ViewVisibility& vis, const cv::Mat& image, bool only_bett
     const float c = vis.cosine[i];
     if (only_better && c <= colors->best[k]) continue;
     if (!colors->painted(k)) ++newly;
-    colors->sum[k] += c * sample_bilinear(image, vis.px[i], vis.py[i]);
-    colors->weight[k] += c;
+    const double w = cosine_power == 1.0 ? double(c) : std::pow(double(c), cosine_power);
+    colors->sum[k] += w * sample_bilinear(image, vis.px[i], vis.py[i]);
+    colors->weight[k] += w;
     colors->best[k] = std::max(colors->best[k], c);
   }
   return newly;

@@ -44,9 +44,9 @@ struct TexelColors {
 
 // Adds the view image (CV_8UC3, the camera's size) to the texels in `vis`. only_better: a texel
 // takes the sample only where this view's cosine beats its best so far (generated views); else
-// every visible texel blends it in (the input photographs). Returns the number of texels that
-// were unpainted before and are painted now.
+// every visible texel blends it in (the input photographs) with weight cosine^cosine_power.
+// Returns the number of texels that were unpainted before and are painted now.
 int back_project(const ViewVisibility& vis, const cv::Mat& image, bool only_better,
-                 TexelColors* colors);
+                 TexelColors* colors, double cosine_power = 1.0);
 
 }  // namespace gg

@@ -11,6 +11,7 @@
 #include "gg/core/log.h"
 #include "gg/core/parallel.h"
 #include "gg/texture/back_project.h"
+#include "gg/texture/fabric_print.h"
 #include "gg/texture/fill_atlas.h"
 #include "gg/texture/texel_geometry.h"
 #include "gg/texture/textured_render.h"
@@ -81,35 +82,56 @@ TextureResult estimate_texture(const TriMesh& mesh, const cv::Mat& image, const 
     return n ? double(c) / n : 0.0;
   };
 
-  // The mask, eroded by one pixel so that bilinear samples never mix in the background.
-  cv::Mat mask = mask_in.empty() ? cv::Mat(image.size(), CV_8U, cv::Scalar(255)) : (mask_in != 0);
-  cv::Mat eroded;
-  cv::erode(mask, eroded, cv::Mat::ones(3, 3, CV_8U));
-  if (cv::countNonZero(eroded) > 0) mask = eroded;
+  // The mask, eroded so that samples never mix in the outline's colour (background, shadow,
+  // anti-aliasing): by edge_erosion of the garment's size, at least one pixel.
+  const cv::Mat full_mask =
+      mask_in.empty() ? cv::Mat(image.size(), CV_8U, cv::Scalar(255)) : cv::Mat(mask_in != 0);
+  cv::Mat mask = full_mask;
+  {
+    const cv::Rect box = cv::boundingRect(full_mask);
+    const int r = std::max(1, int(std::lround(o.edge_erosion * std::max(box.width, box.height))));
+    cv::Mat eroded;
+    cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    if (cv::countNonZero(eroded) > 0) mask = eroded;
+    report["input_mask_erosion_px"] = r;
+  }
 
   double zmax = 1.0;
   for (int i = 0; i < mesh.V.rows(); ++i) zmax = std::max(zmax, std::abs(mesh.V(i, 2)));
   const Camera front = image_camera(A, W, H, 2.0 * zmax + 1.0);
   VisibilityOptions vo;
   vo.grazing_cos = o.grazing_cos;
+  VisibilityOptions vo_input = vo;
+  vo_input.grazing_cos = std::max(o.grazing_cos, o.input_grazing_cos);
   nlohmann::json views = nlohmann::json::array();
 
   {
-    const ViewVisibility vis = visible_texels(mesh, g, front, mask, vo);
-    const int added = back_project(vis, image, false, &colors);
+    const ViewVisibility vis = visible_texels(mesh, g, front, mask, vo_input);
+    const int added = back_project(vis, image, false, &colors, o.cosine_power);
     views.push_back({{"name", "front"}, {"source", "input image"}, {"visible_texels", vis.texel.size()},
                      {"new_texels", added}, {"painted_fraction", painted_fraction()}});
   }
   if (!extra.back_image.empty() || o.mirrored_back) {
     const Camera back = mirrored_back_camera(front);
     cv::Mat back_image, back_mask;
-    if (!extra.back_image.empty()) back_image = extra.back_image;
-    else cv::flip(image, back_image, 1);
+    std::string source = "back image";
+    if (!extra.back_image.empty()) {
+      back_image = extra.back_image;
+    } else if (o.back_without_print) {
+      const FabricPrint fp = separate_fabric_print(image, full_mask);
+      cv::flip(fp.fabric, back_image, 1);
+      report["front_print_fraction"] = fp.print_fraction;
+      report["front_fabric_colours"] = fp.fabric_colours;
+      source = "mirrored front fabric (print removed)";
+    } else {
+      cv::flip(image, back_image, 1);
+      source = "mirrored front (heuristic)";
+    }
     cv::flip(mask, back_mask, 1);
-    const ViewVisibility vis = visible_texels(mesh, g, back, back_mask, vo);
-    const int added = back_project(vis, back_image, false, &colors);
+    const ViewVisibility vis = visible_texels(mesh, g, back, back_mask, vo_input);
+    const int added = back_project(vis, back_image, false, &colors, o.cosine_power);
     views.push_back({{"name", "back"},
-                     {"source", extra.back_image.empty() ? "mirrored front (heuristic)" : "back image"},
+                     {"source", source},
                      {"visible_texels", vis.texel.size()}, {"new_texels", added},
                      {"painted_fraction", painted_fraction()}});
   }

@@ -22,7 +22,17 @@ struct TextureOptions {
   bool view_selection = true;  // paint further views chosen automatically
   int max_views = 6;          // at most this many painted views
   bool mirrored_back = true;  // without a back image: the mirrored front seen from -Z
+  // The mirrored back shows the front's fabric only: localised prints (logos, lettering) are
+  // found and inpainted from the fabric around them first (see fabric_print.h).
+  bool back_without_print = true;
   double grazing_cos = 0.15;  // |n . v| below this: a view does not see the texel
+  // The input pictures (front, back) near the outline: their mask is eroded by this share of the
+  // garment's longest side (at least one pixel) so outline colour (background, shadow) is never
+  // sampled; they see a texel only above input_grazing_cos and blend with weight cos^cosine_power,
+  // so a side texel takes the view that faces it.
+  double edge_erosion = 0.02;
+  double input_grazing_cos = 0.3;
+  double cosine_power = 2.0;
   int view_size = 512;        // candidate views are view_size x view_size
   // Stop view selection when the best candidate sees fewer new texels than this fraction of the
   // covered texels.
