@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libcgal-dev libzip-dev zlib1g-dev
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
 # node/npm is on the PATH already.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)

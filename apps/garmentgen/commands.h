@@ -15,5 +15,7 @@ void register_generate(CLI::App& app);
 void register_inflate(CLI::App& app);
 void register_texture(CLI::App& app);
 void register_paint(CLI::App& app);
+void register_body(CLI::App& app);
+void register_fit(CLI::App& app);
 
 }  // namespace gg::cli

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   gg::cli::register_inflate(app);
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
+  gg::cli::register_body(app);
+  gg::cli::register_fit(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,365 @@
+#include "gg/body/fit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <nanoflann.hpp>
+
+#include "gg/body/lbs.h"
+#include "gg/core/errors.h"
+#include "gg/core/parallel.h"
+
+namespace gg::body {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+// Nearest body vertex of each garment vertex (nanoflann KD-tree over the body's vertices).
+class NearestVertex {
+ public:
+  explicit NearestVertex(const MatX3d& V) : P_(V) {
+    tree_ = std::make_unique<Tree>(3, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree_->buildIndex();
+  }
+  std::size_t kdtree_get_point_count() const { return std::size_t(P_.rows()); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return P_(Eigen::Index(i), Eigen::Index(d)); }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const { return false; }
+  std::vector<int> query(const MatX3d& Q) const {
+    std::vector<int> out(static_cast<size_t>(Q.rows()));
+    parallel_for(std::size_t(Q.rows()), [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const double q[3] = {Q(Eigen::Index(i), 0), Q(Eigen::Index(i), 1), Q(Eigen::Index(i), 2)};
+        std::uint32_t idx = 0;
+        double dist = 0;
+        nanoflann::KNNResultSet<double, std::uint32_t> rs(1);
+        rs.init(&idx, &dist);
+        tree_->findNeighbors(rs, q, nanoflann::SearchParams());
+        out[i] = static_cast<int>(idx);
+      }
+    }, 256);
+    return out;
+  }
+
+ private:
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<
+      nanoflann::L2_Simple_Adaptor<double, NearestVertex, double, std::uint32_t>, NearestVertex, 3, std::uint32_t>;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> P_;
+  std::unique_ptr<Tree> tree_;
+};
+
+MatX3d vertex_normals(const MatX3d& V, const MatX3i& F) {
+  MatX3d N = MatX3d::Zero(V.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) {
+    const Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Vector3d n = (b - a).cross(c - a);  // area weighted
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  for (Eigen::Index i = 0; i < N.rows(); ++i) {
+    const double l = N.row(i).norm();
+    if (l > 0) N.row(i) /= l;
+  }
+  return N;
+}
+
+struct Correspondence {
+  std::vector<int> idx;  // #G nearest body vertex
+  MatX3d n;              // #G its normal
+};
+
+Correspondence correspond(const MatX3d& W, const MatX3i& F, const MatX3d& G) {
+  Correspondence c;
+  c.idx = NearestVertex(W).query(G);
+  const MatX3d N = vertex_normals(W, F);
+  c.n.resize(G.rows(), 3);
+  for (Eigen::Index g = 0; g < G.rows(); ++g) c.n.row(g) = N.row(c.idx[static_cast<size_t>(g)]);
+  return c;
+}
+
+VectorXd signed_distances(const MatX3d& W, const Correspondence& c, const MatX3d& G) {
+  VectorXd d(G.rows());
+  for (Eigen::Index g = 0; g < G.rows(); ++g) {
+    d[g] = (G.row(g) - W.row(c.idx[static_cast<size_t>(g)])).dot(c.n.row(g));
+  }
+  return d;
+}
+
+FitMeasure measure(const VectorXd& sd) {
+  FitMeasure m;
+  if (sd.size() == 0) return m;
+  std::vector<double> a(static_cast<size_t>(sd.size()));
+  for (Eigen::Index i = 0; i < sd.size(); ++i) a[static_cast<size_t>(i)] = std::abs(sd[i]);
+  std::sort(a.begin(), a.end());
+  double s = 0;
+  for (double v : a) s += v;
+  m.mean_distance = s / static_cast<double>(a.size());
+  m.median_distance = a[a.size() / 2];
+  m.p90_distance = a[static_cast<size_t>(0.9 * static_cast<double>(a.size() - 1))];
+  m.penetrating = static_cast<int>((sd.array() < 0).count());
+  m.penetrating_fraction = static_cast<double>(m.penetrating) / static_cast<double>(sd.size());
+  return m;
+}
+
+// Unknowns: x = [log s, rotation vector (3), t (3), shape (S), 3 per fitted joint].
+class Problem {
+ public:
+  Problem(const PosableBody& body, const MatX3d& G, const FitOptions& o)
+      : body_(body), G_(G), o_(o), joints_(body.fit_joints()) {
+    S_ = static_cast<int>(body.shape_start().size());
+    x0_ = VectorXd::Zero(7 + S_ + 3 * static_cast<int>(joints_.size()));
+    x0_.segment(7, S_) = body.shape_start();
+    scale_ = body.shape_scale();
+    lo_ = body.shape_min();
+    hi_ = body.shape_max();
+  }
+  int size() const { return static_cast<int>(x0_.size()); }
+  int shape_begin() const { return 7; }
+  int pose_begin() const { return 7 + S_; }
+  const VectorXd& x0() const { return x0_; }
+
+  std::vector<Vector3d> pose(const VectorXd& x) const {
+    std::vector<Vector3d> p(static_cast<size_t>(body_.skeleton().num_joints()), Vector3d::Zero());
+    for (size_t k = 0; k < joints_.size(); ++k) {
+      p[static_cast<size_t>(joints_[k])] = x.segment<3>(pose_begin() + 3 * static_cast<int>(k));
+    }
+    return p;
+  }
+  const MatX3d& rest(const VectorXd& x) const {
+    // The body's own vertices depend on shape and pose only; rigid unknowns reuse them.
+    const VectorXd key = x.tail(x.size() - 7);
+    if (!(cache_key_.size() == key.size() && cache_key_ == key)) {
+      cache_ = body_.vertices(x.segment(7, S_), pose(x));
+      cache_key_ = key;
+    }
+    return cache_;
+  }
+  MatX3d world(const VectorXd& x) const {
+    const double s = std::exp(x[0]);
+    const Eigen::Matrix3d R = rodrigues(x.segment<3>(1));
+    MatX3d W = (s * rest(x) * R.transpose()).eval();
+    W.rowwise() += x.segment<3>(4).transpose();
+    return W;
+  }
+  void clamp(VectorXd& x) const {
+    for (int k = 0; k < S_; ++k) x[7 + k] = std::clamp(x[7 + k], lo_[k], hi_[k]);
+  }
+  double prior(const VectorXd& x) const {
+    double e = o_.scale_prior * x[0] * x[0];
+    if (S_ > 0) e += o_.shape_prior * ((x.segment(7, S_) - x0_.segment(7, S_)).cwiseQuotient(scale_)).squaredNorm();
+    e += o_.pose_prior * x.tail(x.size() - pose_begin()).squaredNorm();
+    return e;
+  }
+  double robust(double r) const {
+    const double c2 = o_.robust_scale * o_.robust_scale;
+    return c2 * r * r / (r * r + c2);
+  }
+  double data_energy(const VectorXd& r, bool penetration) const {
+    double e = 0;
+    for (Eigen::Index g = 0; g < r.size(); ++g) {
+      e += robust(r[g]);
+      if (penetration && r[g] < 0) e += o_.penetration_weight * r[g] * r[g];
+    }
+    return e / static_cast<double>(r.size());
+  }
+  // Energy at x with correspondences found at x.
+  double energy(const VectorXd& x, bool penetration, Correspondence* corr = nullptr, VectorXd* res = nullptr) const {
+    const MatX3d W = world(x);
+    Correspondence c = correspond(W, body_.faces(), G_);
+    const VectorXd r = (signed_distances(W, c, G_).array() - o_.margin).matrix();
+    const double e = data_energy(r, penetration) + prior(x);
+    if (corr) *corr = std::move(c);
+    if (res) *res = r;
+    return e;
+  }
+
+  // One Levenberg-Marquardt step over the `active` unknowns with correspondences fixed at x.
+  // Returns false when no step lowers the energy.
+  bool step(VectorXd& x, double& E, double& mu, const std::vector<int>& active, bool penetration) const {
+    Correspondence c;
+    VectorXd r;
+    energy(x, penetration, &c, &r);
+    const MatX3d W = world(x);
+    const auto n = r.size();
+    const int m = static_cast<int>(active.size());
+    // Per-vertex weights: IRLS of the robust term (+ the penetration term where inside).
+    VectorXd w(n);
+    const double c2 = o_.robust_scale * o_.robust_scale;
+    for (Eigen::Index g = 0; g < n; ++g) {
+      w[g] = c2 * c2 / ((r[g] * r[g] + c2) * (r[g] * r[g] + c2));
+      if (penetration && r[g] < 0) w[g] += o_.penetration_weight;
+      w[g] /= static_cast<double>(n);
+    }
+    // Jacobian of the residuals by forward differences of the body model.
+    Eigen::MatrixXd J(n, m);
+    for (int k = 0; k < m; ++k) {
+      VectorXd xh = x;
+      const double h = 1e-5;
+      xh[active[static_cast<size_t>(k)]] += h;
+      const MatX3d Wh = world(xh);
+      for (Eigen::Index g = 0; g < n; ++g) {
+        const int b = c.idx[static_cast<size_t>(g)];
+        J(g, k) = -(Wh.row(b) - W.row(b)).dot(c.n.row(g)) / h;
+      }
+    }
+    Eigen::MatrixXd H = J.transpose() * w.asDiagonal() * J;
+    VectorXd grad = J.transpose() * (w.array() * r.array()).matrix();
+    // Priors (quadratic, exact).
+    for (int k = 0; k < m; ++k) {
+      const int i = active[static_cast<size_t>(k)];
+      double wk = 0, gk = 0;
+      if (i == 0) {
+        wk = o_.scale_prior;
+        gk = wk * x[0];
+      } else if (i >= 7 && i < 7 + S_) {
+        wk = o_.shape_prior / (scale_[i - 7] * scale_[i - 7]);
+        gk = wk * (x[i] - x0_[i]);
+      } else if (i >= pose_begin()) {
+        wk = o_.pose_prior;
+        gk = wk * x[i];
+      }
+      H(k, k) += wk;
+      grad[k] += gk;
+    }
+    for (int tries = 0; tries < 8; ++tries) {
+      Eigen::MatrixXd A = H;
+      A.diagonal() += mu * H.diagonal() + VectorXd::Constant(m, 1e-12);
+      const VectorXd d = A.ldlt().solve(-grad);
+      VectorXd xn = x;
+      for (int k = 0; k < m; ++k) xn[active[static_cast<size_t>(k)]] += d[k];
+      clamp(xn);
+      const double En = energy(xn, penetration);
+      if (std::isfinite(En) && En < E) {
+        x = xn;
+        E = En;
+        mu = std::max(mu / 3, 1e-6);
+        return true;
+      }
+      mu *= 4;
+    }
+    return false;
+  }
+
+  const PosableBody& body_;
+  const MatX3d& G_;
+  const FitOptions& o_;
+  std::vector<int> joints_;
+  int S_ = 0;
+  VectorXd x0_, scale_, lo_, hi_;
+  mutable MatX3d cache_;
+  mutable VectorXd cache_key_;
+};
+
+}  // namespace
+
+FitMeasure measure_fit(const Eigen::Ref<const MatX3d>& body_V, const Eigen::Ref<const MatX3i>& body_F,
+                       const Eigen::Ref<const MatX3d>& garment_V) {
+  const MatX3d W = body_V, G = garment_V;
+  const MatX3i F = body_F;
+  return measure(signed_distances(W, correspond(W, F, G), G));
+}
+
+FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garment_V,
+                   const Eigen::Ref<const MatX3i>& /*garment_F*/, const FitOptions& o) {
+  if (garment_V.rows() < 4 || !garment_V.allFinite()) {
+    throw InvalidInputError("fit: the garment needs at least 4 finite vertices");
+  }
+  const MatX3d G = garment_V;
+  Problem pb(body, G, o);
+  FitResult res;
+  using clk = std::chrono::steady_clock;
+
+  // Initial placement: the garment's top at the body's shoulders (tops, dresses) or at its waist
+  // (skirts, trousers), centred on the torso there; a few rigid steps from each, the best kept.
+  const MatX3d& B0 = pb.rest(pb.x0());
+  const double by0 = B0.col(1).minCoeff(), bh = B0.col(1).maxCoeff() - by0;
+  const double bcx = 0.5 * (B0.col(0).minCoeff() + B0.col(0).maxCoeff());
+  const double gtop = G.col(1).maxCoeff();
+  const double gcx = 0.5 * (G.col(0).minCoeff() + G.col(0).maxCoeff());
+  const double gcz = 0.5 * (G.col(2).minCoeff() + G.col(2).maxCoeff());
+  std::vector<int> rigid = {0, 1, 2, 3, 4, 5, 6};
+  VectorXd best_x;
+  double best_e = 1e300;
+  const auto t_init = clk::now();
+  for (double level : {0.84, 0.62}) {
+    const double ly = by0 + level * bh;
+    double zs = 0;
+    int zn = 0;
+    for (Eigen::Index i = 0; i < B0.rows(); ++i) {
+      if (std::abs(B0(i, 1) - ly) < 0.03 * bh && std::abs(B0(i, 0) - bcx) < 0.1 * bh) {
+        zs += B0(i, 2);
+        ++zn;
+      }
+    }
+    VectorXd x = pb.x0();
+    x[4] = gcx - bcx;
+    x[5] = gtop - ly;
+    x[6] = gcz - (zn > 0 ? zs / zn : 0.0);
+    double E = pb.energy(x, false), mu = 1e-3;
+    for (int it = 0; it < 4; ++it) {
+      if (!pb.step(x, E, mu, rigid, false)) break;
+    }
+    if (E < best_e) {
+      best_e = E;
+      best_x = x;
+    }
+  }
+  VectorXd x = best_x;
+  auto measure_at = [&](const VectorXd& xx) {
+    const MatX3d W = pb.world(xx);
+    return measure(signed_distances(W, correspond(W, body.faces(), G), G));
+  };
+  {
+    FitStage st;
+    st.name = "initial";
+    st.before = st.after = measure_at(x);
+    st.energy_before = st.energy_after = best_e;
+    st.seconds = std::chrono::duration<double>(clk::now() - t_init).count();
+    res.stages.push_back(st);
+  }
+  auto run_stage = [&](const std::string& name, const std::vector<int>& active, int iterations, bool pen) {
+    const auto t0 = clk::now();
+    FitStage st;
+    st.name = name;
+    st.before = measure_at(x);
+    double E = pb.energy(x, pen), mu = 1e-3;
+    st.energy_before = E;
+    for (int it = 0; it < iterations; ++it) {
+      const double prev = E;
+      const bool moved = pb.step(x, E, mu, active, pen);
+      st.iterations = it + 1;
+      if (o.progress) o.progress(name, it + 1, iterations, E);
+      if (!moved || prev - E < 1e-7 * prev) break;
+    }
+    st.energy_after = E;
+    st.after = measure_at(x);
+    st.seconds = std::chrono::duration<double>(clk::now() - t0).count();
+    res.stages.push_back(st);
+  };
+  run_stage("rigid", rigid, o.rigid_iterations, false);
+  std::vector<int> all = rigid;
+  if (o.fit_shape) {
+    for (int k = 0; k < pb.S_; ++k) all.push_back(7 + k);
+  }
+  if (o.fit_pose) {
+    for (int k = pb.pose_begin(); k < pb.size(); ++k) all.push_back(k);
+  }
+  if (all.size() > rigid.size()) run_stage("pose_shape", all, o.pose_shape_iterations, false);
+  run_stage("penetration", all, o.penetration_iterations, true);
+
+  res.V = pb.world(x);
+  res.F = body.faces();
+  res.scale = std::exp(x[0]);
+  res.R = rodrigues(x.segment<3>(1));
+  res.t = x.segment<3>(4);
+  res.shape = x.segment(7, pb.S_);
+  res.pose = pb.pose(x);
+  return res;
+}
+
+}  // namespace gg::body

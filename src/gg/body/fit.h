@@ -1,0 +1,68 @@
+// Fitting a body to a garment, in three stages as in Garment3DGen: (1) a rigid transform and a
+// uniform scale, (2) pose and shape, both by a robust Chamfer term from the garment to the body
+// with a margin plus priors, (3) an interpenetration term that pushes the body out of the garment.
+// The garment never moves; the body is returned in the garment's frame.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "gg/body/posable_body.h"
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg::body {
+
+struct FitOptions {
+  double margin = 0.006;        // gap (m) aimed at between the garment and the body
+  double robust_scale = 0.03;   // Geman-McClure scale (m): garment parts farther off count less
+  int rigid_iterations = 20;
+  int pose_shape_iterations = 20;
+  int penetration_iterations = 12;
+  double pose_prior = 2e-4;     // weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2)
+  double shape_prior = 2e-4;    // weight of sum ((x - x0) / scale)^2
+  double scale_prior = 1e-3;    // weight of log(scale)^2
+  double penetration_weight = 30.0;
+  bool fit_pose = true;
+  bool fit_shape = true;
+  // Called once per iteration: stage name, iteration (1-based), iterations of the stage, energy.
+  std::function<void(const std::string&, int, int, double)> progress;
+};
+
+// How close a garment is to a body: distances from each garment vertex to the body surface
+// (point-to-plane at its nearest body vertex, positive outside), and the vertices inside.
+struct FitMeasure {
+  double mean_distance = 0, median_distance = 0, p90_distance = 0;  // of |signed distance|
+  int penetrating = 0;            // garment vertices inside the body
+  double penetrating_fraction = 0;
+};
+
+struct FitStage {
+  std::string name;  // "initial", "rigid", "pose_shape", "penetration"
+  FitMeasure before, after;
+  double energy_before = 0, energy_after = 0;
+  int iterations = 0;
+  double seconds = 0;
+};
+
+struct FitResult {
+  MatX3d V;                  // #V by 3 body vertices in the garment's frame (metres)
+  MatX3i F;                  // #F by 3
+  double scale = 1;          // body = scale * R * body(shape, pose) + t
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::VectorXd shape;                 // shape coefficients (PosableBody::shape_names order)
+  std::vector<Eigen::Vector3d> pose;     // #J axis-angle rotations
+  std::vector<FitStage> stages;
+};
+
+// garment_V: #G by 3 garment vertices in metres (welded), garment_F its faces (for normals).
+FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garment_V,
+                   const Eigen::Ref<const MatX3i>& garment_F, const FitOptions& options = {});
+
+FitMeasure measure_fit(const Eigen::Ref<const MatX3d>& body_V, const Eigen::Ref<const MatX3i>& body_F,
+                       const Eigen::Ref<const MatX3d>& garment_V);
+
+}  // namespace gg::body

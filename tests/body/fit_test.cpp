@@ -1,0 +1,126 @@
+// Fitting recovers a body that was posed, reshaped, scaled, rotated and moved by known amounts.
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "gg/body/fit.h"
+#include "gg/body/girth.h"
+#include "gg/body/lbs.h"
+#include "gg/body/parametric_body.h"
+
+namespace gg::body {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The default body with a coarser mesh keeps the test fast; the model is the same.
+class CoarseBody : public PosableBody {
+ public:
+  CoarseBody() : b_(make_parametric_body(BodyShape{}, coarse())) {}
+  static BodyMeshOptions coarse() {
+    BodyMeshOptions o;
+    o.edge_scale = 2.0;
+    return o;
+  }
+  std::string kind() const override { return "parametric"; }
+  const MatX3i& faces() const override { return b_.mesh.F; }
+  std::vector<std::string> shape_names() const override { return {"chest_girth", "waist_girth"}; }
+  Eigen::VectorXd shape_start() const override { return Eigen::Vector2d(b_.shape.chest_girth, b_.shape.waist_girth); }
+  Eigen::VectorXd shape_scale() const override { return Eigen::Vector2d(0.15, 0.15); }
+  Eigen::VectorXd shape_min() const override { return Eigen::Vector2d(0.7, 0.55); }
+  Eigen::VectorXd shape_max() const override { return Eigen::Vector2d(1.4, 1.4); }
+  const Skeleton& skeleton() const override { return b_.skeleton; }
+  std::vector<int> fit_joints() const override {
+    return {b_.skeleton.find("left_shoulder"), b_.skeleton.find("right_shoulder"),
+            b_.skeleton.find("left_elbow"), b_.skeleton.find("right_elbow")};
+  }
+  MatX3d vertices(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const override {
+    BodyShape s = b_.shape;
+    s.chest_girth = shape[0];
+    s.waist_girth = shape[1];
+    MatX3d V, J;
+    reshape(b_, s, V, J);
+    return pose_vertices(V, J, b_.skeleton.parents, b_.W, pose);
+  }
+  const ParametricBody& body() const { return b_; }
+
+ private:
+  ParametricBody b_;
+};
+
+MatX3d normals(const MatX3d& V, const MatX3i& F) {
+  MatX3d N = MatX3d::Zero(V.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  N.rowwise().normalize();
+  return N;
+}
+
+TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
+  const CoarseBody body;
+  const Skeleton& sk = body.skeleton();
+  // The truth: chest +8 cm, waist +6 cm, arms lowered 10 / 6 degrees, elbows bent, scaled 1.04,
+  // turned 4 degrees about Y and moved.
+  const Eigen::Vector2d shape_true(1.04, 0.86);
+  std::vector<Eigen::Vector3d> pose(static_cast<size_t>(sk.num_joints()), Eigen::Vector3d::Zero());
+  pose[static_cast<size_t>(sk.find("left_shoulder"))] = Eigen::Vector3d(0, 0, -10 * kDeg);
+  pose[static_cast<size_t>(sk.find("right_shoulder"))] = Eigen::Vector3d(0, 0, 6 * kDeg);
+  pose[static_cast<size_t>(sk.find("left_elbow"))] = Eigen::Vector3d(0, 15 * kDeg, 0);
+  const double s_true = 1.04;
+  const Eigen::Matrix3d R_true = Eigen::AngleAxisd(4 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d t_true(0.03, -0.02, 0.015);
+  MatX3d B = body.vertices(shape_true, pose);
+  MatX3d W = (s_true * B * R_true.transpose()).eval();
+  W.rowwise() += t_true.transpose();
+  // The "garment": the posed body's upper torso and arms, 6 mm outside its surface (a tight top).
+  const MatX3d N = normals(W, body.faces());
+  const double hip = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  const double neck = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  std::vector<int> keep;
+  for (int i = 0; i < W.rows(); ++i) {
+    if (W(i, 1) > hip && W(i, 1) < neck) keep.push_back(i);
+  }
+  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+
+  FitOptions o;
+  o.margin = 0.006;
+  o.rigid_iterations = 12;
+  o.pose_shape_iterations = 12;
+  o.penetration_iterations = 4;
+  const FitResult r = fit_body(body, G, MatX3i(), o);
+
+  EXPECT_NEAR(r.scale, s_true, 0.015);
+  EXPECT_LT((r.t - t_true).norm(), 0.015);
+  EXPECT_LT(Eigen::AngleAxisd(r.R * R_true.transpose()).angle(), 1.5 * kDeg);
+  EXPECT_NEAR(r.shape[0], shape_true[0], 0.03);
+  EXPECT_NEAR(r.shape[1], shape_true[1], 0.03);
+  const auto jz = [&](const char* n) { return r.pose[static_cast<size_t>(sk.find(n))].z(); };
+  EXPECT_NEAR(jz("left_shoulder"), -10 * kDeg, 3 * kDeg);
+  EXPECT_NEAR(jz("right_shoulder"), 6 * kDeg, 3 * kDeg);
+  // Every stage leaves the garment closer; at the end almost nothing is inside.
+  ASSERT_EQ(r.stages.size(), 4u);
+  EXPECT_GT(r.stages[0].after.mean_distance, 2 * r.stages.back().after.mean_distance);
+  for (const FitStage& s : r.stages) EXPECT_LE(s.energy_after, s.energy_before);
+  EXPECT_LT(r.stages.back().after.mean_distance, 0.004);
+  EXPECT_LT(r.stages.back().after.penetrating_fraction, 0.02);
+}
+
+TEST(Fit, MeasureCountsVerticesInside) {
+  const CoarseBody body;
+  const MatX3d& V = body.body().mesh.V;
+  const MatX3d N = normals(V, body.faces());
+  MatX3d G(V.rows(), 3);
+  for (int i = 0; i < V.rows(); ++i) G.row(i) = V.row(i) + (i % 4 == 0 ? -0.003 : 0.003) * N.row(i);
+  const FitMeasure m = measure_fit(V, body.faces(), G);
+  EXPECT_NEAR(m.penetrating_fraction, 0.25, 0.01);
+  EXPECT_NEAR(m.mean_distance, 0.003, 3e-4);
+}
+
+}  // namespace
+}  // namespace gg::body
