@@ -79,6 +79,7 @@ target_link_libraries(gg_body PRIVATE CGAL::CGAL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_link_libraries(gg_body PRIVATE PkgConfig::LIBZIP)
+gg_module(sim DEPS gg_geometry gg_render gg_io)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
