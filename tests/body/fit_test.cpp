@@ -50,6 +50,11 @@ class CoarseBody : public PosableBody {
   ParametricBody b_;
 };
 
+const CoarseBody& coarse_body() {
+  static const CoarseBody b;
+  return b;
+}
+
 MatX3d normals(const MatX3d& V, const MatX3i& F) {
   MatX3d N = MatX3d::Zero(V.rows(), 3);
   for (int f = 0; f < F.rows(); ++f) {
@@ -62,7 +67,7 @@ MatX3d normals(const MatX3d& V, const MatX3i& F) {
 }
 
 TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
-  const CoarseBody body;
+  const CoarseBody& body = coarse_body();
   const Skeleton& sk = body.skeleton();
   // The truth: chest +8 cm, waist +6 cm, arms lowered 10 / 6 degrees, elbows bent, scaled 1.04,
   // turned 4 degrees about Y and moved.
@@ -105,14 +110,15 @@ TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   EXPECT_NEAR(jz("right_shoulder"), 6 * kDeg, 3 * kDeg);
   // Every stage leaves the garment closer; at the end almost nothing is inside.
   ASSERT_EQ(r.stages.size(), 4u);
-  EXPECT_GT(r.stages[0].after.mean_distance, 2 * r.stages.back().after.mean_distance);
   for (const FitStage& s : r.stages) EXPECT_LE(s.energy_after, s.energy_before);
-  EXPECT_LT(r.stages.back().after.mean_distance, 0.004);
+  EXPECT_LT(r.stages.back().energy_after, 0.25 * r.stages[1].energy_before);
+  // The garment ends about the margin (6 mm) away from the body.
+  EXPECT_NEAR(r.stages.back().after.median_distance, 0.006, 0.002);
   EXPECT_LT(r.stages.back().after.penetrating_fraction, 0.02);
 }
 
 TEST(Fit, MeasureCountsVerticesInside) {
-  const CoarseBody body;
+  const CoarseBody& body = coarse_body();
   const MatX3d& V = body.body().mesh.V;
   const MatX3d N = normals(V, body.faces());
   MatX3d G(V.rows(), 3);

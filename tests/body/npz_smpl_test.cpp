@@ -1,7 +1,9 @@
 // The .npz loader and SMPL evaluation against a synthetic model written here (a tiny zip writer,
 // stored and deflated entries) and an independent LBS computation.
+#include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -225,7 +227,8 @@ Eigen::MatrixXd reference_lbs(const Synthetic& s, const Eigen::VectorXd& betas,
     Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
     local.topLeftCorner<3, 3>() = R[static_cast<size_t>(j)];
     const int par = s.parents[static_cast<size_t>(j)];
-    local.topRightCorner<3, 1>() = (par < 0 ? J.row(j) : J.row(j) - J.row(par)).transpose();
+    const Eigen::RowVector3d off = par < 0 ? Eigen::RowVector3d(J.row(j)) : Eigen::RowVector3d(J.row(j) - J.row(par));
+    local.topRightCorner<3, 1>() = off.transpose();
     G[static_cast<size_t>(j)] = par < 0 ? local : Eigen::Matrix4d(G[static_cast<size_t>(par)] * local);
   }
   Eigen::MatrixXd out(s.nv, 3);
@@ -315,7 +318,10 @@ TEST(Npz, CorruptFilesFailWithOneClearError) {
   fs::remove(p);
   // Unsupported dtype, bad magic, a face index out of range.
   auto c8 = npy({1, 2}, {2}, "<f8");
-  std::memcpy(std::search(c8.begin(), c8.end(), std::string("<f8").begin(), std::string("<f8").end()).base(), "<c8", 3);
+  const std::string f8 = "<f8";
+  const auto at = std::search(c8.begin(), c8.end(), f8.begin(), f8.end());
+  ASSERT_NE(at, c8.end());
+  std::memcpy(&*at, "<c8", 3);
   EXPECT_THROW(parse_npy(c8.data(), c8.size(), "c.npy"), InvalidInputError);
   auto bad = npy({1, 2}, {2}, "<f8");
   bad[1] = 'X';

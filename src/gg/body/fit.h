@@ -21,8 +21,8 @@ struct FitOptions {
   int rigid_iterations = 20;
   int pose_shape_iterations = 20;
   int penetration_iterations = 12;
-  double pose_prior = 2e-4;     // weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2)
-  double shape_prior = 2e-4;    // weight of sum ((x - x0) / scale)^2
+  double pose_prior = 5e-5;     // weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2)
+  double shape_prior = 1e-5;    // weight of sum ((x - x0) / scale)^2
   double scale_prior = 1e-3;    // weight of log(scale)^2
   double penetration_weight = 30.0;
   bool fit_pose = true;

@@ -1,10 +1,7 @@
 #include "gg/body/fit_job.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <numbers>
-#include <system_error>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
@@ -13,6 +10,7 @@
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/staging_dir.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/units.h"
@@ -24,51 +22,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-// A temporary directory beside `out`, removed unless committed (same scheme as generate's).
-class Staging {
- public:
-  explicit Staging(const fs::path& out) {
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    path_ = parent / fmt::format(".{}.partial-{}", out.filename().string(), long(getpid()));
-    fs::remove_all(path_, ec);
-    if (!fs::create_directory(path_, ec) || ec) {
-      throw IoError(fmt::format("{}: cannot create output directory", out.string()));
-    }
-  }
-  ~Staging() {
-    if (!done_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void commit(const fs::path& out) {
-    std::error_code ec;
-    if (!fs::exists(out)) {
-      fs::rename(path_, out, ec);
-      if (!ec) {
-        done_ = true;
-        return;
-      }
-    }
-    fs::create_directories(out, ec);
-    for (const auto& entry : fs::directory_iterator(path_)) {
-      const fs::path dest = out / entry.path().filename();
-      fs::remove_all(dest, ec);
-      fs::rename(entry.path(), dest, ec);
-      if (ec) throw IoError(fmt::format("{}: cannot write ({})", dest.string(), ec.message()));
-    }
-    fs::remove_all(path_, ec);
-    done_ = true;
-  }
-
- private:
-  fs::path path_;
-  bool done_ = false;
-};
 
 nlohmann::json measure_json(const FitMeasure& m) {
   return {{"mean_distance_m", m.mean_distance}, {"median_distance_m", m.median_distance},
@@ -167,7 +120,7 @@ nlohmann::json run_fit_job(const FitJobOptions& o) {
   const TriMesh garment = read_mesh(o.garment);
   TriMesh body;
   nlohmann::json j = fit_garment(garment, o.garment.string(), o, body);
-  Staging stage(o.out);
+  StagingDir stage(o.out);
   MeshWriteOptions wo;
   wo.write_normals = false;
   write_mesh(body, stage.path() / "body.obj", wo);
@@ -176,7 +129,7 @@ nlohmann::json run_fit_job(const FitJobOptions& o) {
     j["picture"] = "fit.png";
   }
   write_text_file(stage.path() / "report.json", j.dump(2) + "\n");
-  stage.commit(o.out);
+  stage.publish();
   return j;
 }
 

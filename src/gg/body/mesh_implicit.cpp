@@ -65,7 +65,9 @@ TriMesh mesh_implicit_surface(const std::function<double(const Eigen::Vector3d&)
                         1e-6);
   const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(o.angle_bound_deg, o.radius_bound,
                                                            o.distance_bound);
-  CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), 30);
+  // No random initial points (CGAL seeds its default generator from the clock): the seeds above
+  // start the refinement, so the mesh is the same on every run.
+  CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), 0);
 
   CGAL::Surface_mesh<Point3> sm;
   CGAL::facets_in_complex_2_to_triangle_mesh(c2t3, sm);

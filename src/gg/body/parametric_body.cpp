@@ -18,19 +18,6 @@ namespace gg::body {
 
 using Eigen::Vector3d;
 
-// A limb part: elliptical sections (radii r1 along e1, r2 along e2 = u x e1) varying linearly from
-// a to b, closed by half-ellipsoid caps of half-lengths cap_a / cap_b along the axis u.
-struct BodyImplicit::Segment {
-  int joint = 0;
-  Vector3d a, b, e1;
-  double r1a, r2a, r1b, r2b, cap_a, cap_b;
-};
-
-struct BodyImplicit::Ellipsoid {
-  int joint = 0;
-  Vector3d c, r;
-};
-
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -423,7 +410,7 @@ ParametricBody make_parametric_body(const BodyShape& shape, const BodyMeshOption
   const double s = shape.height / 1.70;
   ImplicitMeshOptions mo;
   mo.angle_bound_deg = 30.0;
-  mo.radius_bound = 0.0105 * s * options.edge_scale;
+  mo.radius_bound = 0.0135 * s * options.edge_scale;
   mo.distance_bound = 0.0015 * s * options.edge_scale;
   mo.centre = body.inside_point();
   mo.bounding_radius = body.bounding_radius();

@@ -55,9 +55,17 @@ class BodyImplicit {
   Eigen::Vector3d inside_point() const;
   double bounding_radius() const;
 
-  struct Loft;
-  struct Segment;
-  struct Ellipsoid;
+  // A limb part: elliptical sections (radii r1 along e1, r2 along e2 = u x e1) varying linearly
+  // from a to b, closed by half-ellipsoid caps of half-lengths cap_a / cap_b along the axis u.
+  struct Segment {
+    int joint = 0;
+    Eigen::Vector3d a, b, e1;
+    double r1a, r2a, r1b, r2b, cap_a, cap_b;
+  };
+  struct Ellipsoid {
+    int joint = 0;
+    Eigen::Vector3d c, r;
+  };
 
  private:
   void build();

@@ -143,22 +143,6 @@ bool ends_with(std::string s, const std::string& suffix) {
 
 }  // namespace
 
-LengthUnit body_unit(const std::string& given, double longest_side, const std::string& source) {
-  if (!given.empty()) {
-    const auto u = parse_unit(given);
-    if (!u) throw InvalidInputError(fmt::format("{}: unknown unit '{}' (expected m, dm, cm or mm)", source, given));
-    return *u;
-  }
-  // A whole body is 0.9 to 2.5 m long; the garment rule (0.1 to 3.5 m) would read a 17 dm body as
-  // 17 cm.
-  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kCentimetre, LengthUnit::kDecimetre, LengthUnit::kMillimetre}) {
-    const double m = longest_side * metres_per_unit(u);
-    if (m >= 0.9 && m <= 2.5) return u;
-  }
-  throw InvalidInputError(fmt::format("{}: a body {} units long fits no unit (m, cm, dm, mm) as 0.9 to 2.5 m; "
-                                      "give its unit", source, longest_side));
-}
-
 std::unique_ptr<PosableBody> load_body(const std::string& spec, const std::string& units) {
   if (spec == "default") return std::make_unique<ParametricPosable>(make_parametric_body(BodyShape{}));
   if (ends_with(spec, ".npz")) return std::make_unique<SmplPosable>(load_smpl_npz(spec));
@@ -167,7 +151,7 @@ std::unique_ptr<PosableBody> load_body(const std::string& spec, const std::strin
   const WeldResult w = weld_positions(m.V, m.F);
   MatX3d V = w.V;
   const Eigen::Vector3d ext = V.colwise().maxCoeff() - V.colwise().minCoeff();
-  V *= metres_per_unit(body_unit(units, ext.maxCoeff(), spec));
+  V *= metres_per_unit(choose_unit(units, ext.maxCoeff(), "--body-units").unit);
   return std::make_unique<MeshPosable>(std::move(V), w.F);
 }
 

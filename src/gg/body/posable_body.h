@@ -12,7 +12,6 @@
 
 #include "gg/body/skeleton.h"
 #include "gg/mesh/tri_mesh.h"
-#include "gg/mesh/units.h"
 
 namespace gg::body {
 
@@ -36,12 +35,8 @@ class PosableBody {
 };
 
 // "default" (garmentgen's body, A-pose), FILE.npz (SMPL-family model) or any mesh file
-// (.obj/.ply/.gltf/.glb; its unit inferred from its size unless `units` is given).
+// (.obj/.ply/.gltf/.glb; its unit by gg/mesh/units.h's rule unless `units` is given).
 // Throws InvalidInputError / IoError naming the file.
-// The unit of a body mesh: `given` (m, dm, cm, mm) or the first of m, cm, dm, mm that makes its
-// longest side 0.9 to 2.5 m. Throws InvalidInputError naming `source` when none does.
-LengthUnit body_unit(const std::string& given, double longest_side, const std::string& source);
-
 std::unique_ptr<PosableBody> load_body(const std::string& spec, const std::string& units = "");
 
 }  // namespace gg::body
