@@ -17,5 +17,6 @@ void register_texture(CLI::App& app);
 void register_paint(CLI::App& app);
 void register_body(CLI::App& app);
 void register_fit(CLI::App& app);
+void register_serve(CLI::App& app);
 
 }  // namespace gg::cli

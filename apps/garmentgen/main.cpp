@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   gg::cli::register_paint(app);
   gg::cli::register_body(app);
   gg::cli::register_fit(app);
+  gg::cli::register_serve(app);
 
   try {
     app.parse(argc, argv);
