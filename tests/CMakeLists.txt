@@ -24,6 +24,8 @@ gg_test_module(eval)
 gg_test_module(guide)
 gg_test_module(texture gg_eval)
 gg_test_module(pipeline)
+find_package(ZLIB REQUIRED)
+gg_test_module(body ZLIB::ZLIB)
 gg_test_module(sim)
 gg_test_module(batch)
 # The batch tests also run the real binary (local batches, kill and resume) and, with label slurm,
