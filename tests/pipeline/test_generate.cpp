@@ -210,7 +210,8 @@ TEST(Generate, GuideContradictingTheTemplateIsReported) {
   o.deform.iterations = 5;
   o.texture_size = 0;
   const nlohmann::json report = gg::generate_garment(o);
-  ASSERT_FALSE(report["warnings"].empty());
-  EXPECT_NE(report["warnings"][0].get<std::string>().find("contradicts"), std::string::npos);
+  bool reported = false;
+  for (const auto& w : report["warnings"]) reported |= w.get<std::string>().find("contradicts") != std::string::npos;
+  EXPECT_TRUE(reported) << report["warnings"].dump();
   fs::remove_all(d);
 }
