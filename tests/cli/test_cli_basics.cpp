@@ -9,13 +9,14 @@
 #include "gg/io/obj.h"
 #include "gg/mesh/garment_shapes.h"
 #include "gg/mesh/primitives.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_" + name);
+  const fs::path d = gg::test::unique_temp_path("gg_cli_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

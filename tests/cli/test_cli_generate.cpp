@@ -6,13 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_gen_" + name);
+  const fs::path d = gg::test::unique_temp_path("gg_cli_gen_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -4,12 +4,13 @@
 
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 TEST(AtomicFile, WritesAndLeavesNoTemporary) {
-  const fs::path dir = fs::temp_directory_path() / "gg_atomic_test";
-  fs::create_directories(dir);
+  const gg::test::TempDir temp;
+  const fs::path dir = temp.path();
   const fs::path p = dir / "a.txt";
   gg::write_text_file(p, "hello");
   EXPECT_EQ(gg::read_text_file(p), "hello");
@@ -20,8 +21,8 @@ TEST(AtomicFile, WritesAndLeavesNoTemporary) {
 }
 
 TEST(AtomicFile, FailedWriteKeepsOldFile) {
-  const fs::path dir = fs::temp_directory_path() / "gg_atomic_test2";
-  fs::create_directories(dir);
+  const gg::test::TempDir temp;
+  const fs::path dir = temp.path();
   const fs::path p = dir / "a.txt";
   gg::write_text_file(p, "old");
   EXPECT_THROW(gg::write_atomically(p, [](const fs::path& tmp) {

@@ -46,8 +46,8 @@ TEST(ChamferLoss, MatchesBruteForce) {
   const gg::TriMesh m = gg::make_icosphere(1.0, 2);
   gg::Rng rng(1);
   const auto s = gg::sample_surface(m.V, m.F, 400, rng);
-  const MatX3d Q =
-      1.3 * gg::make_sphere(1.0, 16, 10).V + gg::test::jitter(MatX3d::Zero(152, 3), 0.1, 4);
+  const MatX3d S = gg::make_sphere(1.0, 16, 10).V;
+  const MatX3d Q = 1.3 * S + gg::test::jitter(MatX3d::Zero(S.rows(), 3), 0.1, 4);
   gg::ChamferLoss loss(Q);
   const auto v = loss.evaluate(m.V, m.F, s, {}, nullptr);
   const auto ref = brute_force(s.points, Q, s.face, {});

@@ -9,29 +9,10 @@
 #include <fstream>
 #include <string>
 
+#include "test_temp_dir.h"
+
 namespace gg::test {
 
-// A fresh folder unique to the running test (and process), removed when the object dies.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            (std::string("gg_io_") + info->test_suite_name() + "_" + info->name() + "_" +
-             std::to_string(getpid()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // Same shape and exactly the same values (no tolerance: the readers must round-trip exactly).
 template <typename A, typename B>

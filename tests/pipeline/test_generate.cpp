@@ -19,13 +19,14 @@
 #include "gg/pipeline/example_image.h"
 #include "gg/pipeline/generate.h"
 #include "gg/pipeline/template_library.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_generate_" + name);
+  const fs::path d = gg::test::unique_temp_path("gg_generate_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -224,60 +225,78 @@ TEST(Interpolate, BackwardIsTheAdjoint) {
   EXPECT_NEAR(lhs, rhs, 1e-9 * std::abs(lhs) + 1e-9);
 }
 
-// Loss through interpolate and depth on a sheet that fills the whole image (no silhouette): a
-// continuous function of the vertex positions, so rasterize_backward must match central
-// differences closely.
-TEST(Rasterize, BarycentricAndDepthGradientsMatchFiniteDifferences) {
+// Losses through interpolate (barycentrics) and depth on a sheet that fills the whole image (no
+// silhouette): continuous functions of the vertex positions, so rasterize_backward must match
+// central differences to near round-off. The two paths are checked separately, so an error in
+// one cannot hide behind the other.
+struct SheetCase {
   TriMesh g = make_grid(4.0, 4.0, 10, 10);
-  Rng rng(9);
-  for (int i = 0; i < g.V.rows(); ++i) g.V(i, 2) = 0.3 * std::sin(2.0 * g.V(i, 0)) * std::cos(g.V(i, 1));
-  const Camera cam = make_perspective_camera({0.3, 0.4, 3}, {0, 0, 0}, {0, 1, 0}, 40.0, 64, 64);
-  MatXd A(g.V.rows(), 2);
-  for (int i = 0; i < A.size(); ++i) A.data()[i] = rng.normal();
-  const int np = 64 * 64;
-  std::vector<double> w(2 * np), wd(np);
-  for (double& x : w) x = rng.uniform(0.5, 1.5);
-  for (double& x : wd) x = rng.uniform(0.5, 1.5) * 20.0;
+  Camera cam = make_perspective_camera({0.3, 0.4, 3}, {0, 0, 0}, {0, 1, 0}, 40.0, 64, 64);
+  MatXd A;
+  std::vector<double> w, wd;
   Rasterizer r;
   RasterOutput out;
-  auto loss = [&](const MatX3d& V) {
+
+  // bary_weight / depth_weight switch the two paths on or off.
+  SheetCase(double bary_weight, double depth_weight) {
+    Rng rng(9);
+    for (int i = 0; i < g.V.rows(); ++i) g.V(i, 2) = 0.3 * std::sin(2.0 * g.V(i, 0)) * std::cos(g.V(i, 1));
+    A.resize(g.V.rows(), 2);
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = rng.normal();
+    const int np = 64 * 64;
+    w.resize(2 * np);
+    wd.resize(np);
+    for (double& x : w) x = bary_weight * rng.uniform(0.5, 1.5);
+    for (double& x : wd) x = depth_weight * rng.uniform(0.5, 1.5) * 20.0;
+  }
+  double loss(const MatX3d& V) {
     r.rasterize(clip_positions(V, cam), g.F, 64, 64, &out);
     const auto img = interpolate(A, g.F, out);
     double L = 0.0;
-    for (int i = 0; i < 2 * np; ++i) L += w[i] * img[i];
-    for (int p = 0; p < np; ++p) L += wd[p] * out.depth[p];
+    for (std::size_t i = 0; i < img.size(); ++i) L += w[i] * img[i];
+    for (std::size_t p = 0; p < wd.size(); ++p) L += wd[p] * out.depth[p];
     return L;
-  };
-  loss(g.V);
-  for (int t : out.tri) ASSERT_GE(t, 0);
-  std::vector<double> d_bary;
-  interpolate_backward(A, g.F, out, w, nullptr, &d_bary);
-  const MatX4d clip = clip_positions(g.V, cam);
-  MatX4d d_clip = MatX4d::Zero(clip.rows(), 4);
-  r.rasterize_backward(clip, g.F, out, d_bary, wd, &d_clip);
-  MatX3d grad = MatX3d::Zero(g.V.rows(), 3);
-  clip_positions_backward(cam, d_clip, &grad);
-  for (int k = 0; k < 5; ++k) {
-    MatX3d D(g.V.rows(), 3);
-    for (int i = 0; i < D.size(); ++i) D.data()[i] = rng.normal();
-    // The loss is continuous with kinks where pixel centres cross edges; a small step avoids them.
-    const double h = 1e-5;
-    const double fd = (loss(g.V + h * D) - loss(g.V - h * D)) / (2 * h);
-    const double an = (grad.array() * D.array()).sum();
-
-    EXPECT_NEAR(fd, an, 0.03 * std::abs(an)) << "direction " << k;
   }
+  MatX3d gradient() {
+    loss(g.V);
+    for (int t : out.tri) EXPECT_GE(t, 0);
+    std::vector<double> d_bary;
+    interpolate_backward(A, g.F, out, w, nullptr, &d_bary);
+    const MatX4d clip = clip_positions(g.V, cam);
+    MatX4d d_clip = MatX4d::Zero(clip.rows(), 4);
+    r.rasterize_backward(clip, g.F, out, d_bary, wd, &d_clip);
+    MatX3d grad = MatX3d::Zero(g.V.rows(), 3);
+    clip_positions_backward(cam, d_clip, &grad);
+    return grad;
+  }
+  // Worst relative error of the directional derivative over random unit directions; h small
+  // enough that no pixel centre crosses an edge (the loss has kinks there).
+  double worst_fd_error(double h) {
+    const MatX3d grad = gradient();
+    Rng rng(21);
+    double worst = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      MatX3d D(g.V.rows(), 3);
+      for (int i = 0; i < D.size(); ++i) D.data()[i] = rng.normal();
+      D /= D.norm();
+      const double fd = (loss(g.V + h * D) - loss(g.V - h * D)) / (2 * h);
+      const double an = (grad.array() * D.array()).sum();
+      worst = std::max(worst, std::abs(fd - an) / std::max(std::abs(an), 1e-3 * grad.norm()));
+    }
+    return worst;
+  }
+};
+
+TEST(Rasterize, BarycentricGradientMatchesFiniteDifferences) {
+  SheetCase c(1.0, 0.0);
+  EXPECT_LT(c.worst_fd_error(1e-6), 1e-6);
 }
 
-TEST(RasterTopology, OppositeVertices) {
-  MatX3i F(2, 3);
-  F << 0, 1, 2, 2, 1, 3;
-  const RasterTopology t = build_raster_topology(F);
-  EXPECT_EQ(t.opposite(0, 1), 3);  // edge 1-2 of face 0 borders face 1, whose third vertex is 3
-  EXPECT_EQ(t.opposite(1, 0), 0);  // edge 2-1 of face 1
-  EXPECT_EQ(t.opposite(0, 0), -1);
-  EXPECT_EQ(t.opposite(0, 2), -1);
-  EXPECT_EQ(t.opposite(1, 1), -1);
+TEST(Rasterize, DepthGradientMatchesFiniteDifferences) {
+  // The depth sum is large (about 1e5) next to its derivatives, so the central difference needs
+  // a larger step to rise above round-off; depth is smooth between edge crossings.
+  SheetCase c(0.0, 1.0);
+  EXPECT_LT(c.worst_fd_error(1e-4), 1e-5);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -203,6 +204,53 @@ TEST(RenderLoss2D, GradientMatchesFiniteDifferences) {
     ref += an[k] * an[k];
   }
   EXPECT_LT(std::sqrt(err / ref), 0.1);
+}
+
+// The two components of L_2D separately: the shade (RGB) term alone (alpha_weight 0), the alpha
+// term as the difference between alpha_weight 1 and 0, and linearity in alpha_weight for both
+// the value and the gradient (an alpha gradient that ignores alpha_weight fails here).
+TEST(RenderLoss2D, ShadeAndAlphaComponentsAndAlphaWeight) {
+  const TriMesh m = blob();
+  const TriMesh guide = make_icosphere(0.75, 3);
+  Rng rng(13);
+  auto make = [&](double aw) {
+    RenderLossOptions o;
+    o.size = 128;
+    o.alpha_weight = aw;
+    return RenderLoss2D(m.F, o);
+  };
+  RenderLoss2D l0 = make(0.0), l1 = make(1.0), l3 = make(3.0);
+  std::vector<TargetView> targets;
+  for (const Camera& c : l0.sample_views(rng)) targets.push_back(render_target_view(guide.V, guide.F, c));
+  MatX3d g0, g1, g3;
+  const double e0 = l0.value_and_grad(m.V, targets, &g0);
+  const double e1 = l1.value_and_grad(m.V, targets, &g1);
+  const double e3 = l3.value_and_grad(m.V, targets, &g3);
+  ASSERT_GT(e0, 0.0);
+  ASSERT_GT(e1 - e0, 0.0);
+  EXPECT_NEAR(e3 - e0, 3.0 * (e1 - e0), 1e-12 * e3);
+  EXPECT_LT((g3 - g0 - 3.0 * (g1 - g0)).norm(), 1e-10 * g3.norm());
+  EXPECT_GT((g1 - g0).norm(), 0.1 * g0.norm());  // both components move the vertices
+
+  // Central differences of each component along smooth directions.
+  auto rms_error = [&](const std::function<double(const MatX3d&)>& E, const MatX3d& g) {
+    double err = 0, ref = 0;
+    Rng r2(17);
+    for (int k = 0; k < 6; ++k) {
+      const MatX3d D = smooth_direction(r2, m.V);
+      const double h = 2e-3;
+      const double fd = (E(m.V + h * D) - E(m.V - h * D)) / (2 * h);
+      const double an = (g.array() * D.array()).sum();
+      err += (fd - an) * (fd - an);
+      ref += an * an;
+    }
+    return std::sqrt(err / ref);
+  };
+  // The shade alone is the noisier part: interior triangle-id changes move it in steps.
+  EXPECT_LT(rms_error([&](const MatX3d& X) { return l0.value_and_grad(X, targets, nullptr); }, g0), 0.25);
+  EXPECT_LT(rms_error([&](const MatX3d& X) {
+              return l1.value_and_grad(X, targets, nullptr) - l0.value_and_grad(X, targets, nullptr);
+            }, g1 - g0), 0.1);
 }
 
 TEST(RenderLoss2D, SilhouetteLossGradientMatchesFiniteDifferences) {

@@ -13,6 +13,7 @@
 #include "gg/texture/painter.h"
 #include "gg/texture/texel_geometry.h"
 #include "gg/texture/textured_render.h"
+#include "test_temp_dir.h"
 
 namespace gg {
 namespace {
@@ -268,8 +269,8 @@ TEST(Painter, ClassicalFillsTheHoleFromPaintedPixels) {
 }
 
 TEST(CommandPainter, RunsARealProgramAndReportsFailures) {
-  const auto dir = std::filesystem::temp_directory_path() / "gg_test_texture_painter";
-  std::filesystem::remove_all(dir);
+  const gg::test::TempDir tmp;
+  const auto dir = tmp / "painter";
   ViewRequest req;
   req.render = checkerboard(48, 40, 8);
   req.mask = cv::Mat(40, 48, CV_8U, cv::Scalar(255));

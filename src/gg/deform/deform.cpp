@@ -24,7 +24,7 @@
 #include "gg/geometry/sample_surface.h"
 #include "gg/mesh/boundary_loops.h"
 #include "gg/mesh/topology.h"
-#include "gg/mesh/weld.h"
+#include "gg/mesh/clean.h"
 #include "gg/render/image_camera.h"
 #include "gg/render/render_loss_2d.h"
 
@@ -66,26 +66,21 @@ struct WorkingMesh {
 };
 
 WorkingMesh prepare_template(const TriMesh& templ) {
+  CleanOptions options;
+  options.merge_tol = 1e-7;             // of the bounding-box diagonal: seams split by exporters
+  options.remove_unreferenced = false;  // stray vertices stay; the solver pins them at V0 + t
+  CleanResult clean = clean_mesh(templ, options);
   WorkingMesh w;
-  WeldResult weld = weld_positions(templ.V, templ.F, 1e-7);
-  w.V = std::move(weld.V);
-  w.map = std::move(weld.map);
-  if (weld.num_merged > 0) {
-    w.actions.push_back(fmt::format("welded {} vertices split at seams or duplicated", weld.num_merged));
+  w.V = std::move(clean.mesh.V);
+  w.F = std::move(clean.mesh.F);
+  w.map = std::move(clean.vertex_map);
+  if (clean.merged_vertices > 0) {
+    w.actions.push_back(
+        fmt::format("welded {} vertices split at seams or duplicated", clean.merged_vertices));
   }
-  const std::vector<int> degenerate = degenerate_faces(w.V, weld.F);
-  if (degenerate.empty()) {
-    w.F = std::move(weld.F);
-  } else {
-    std::vector<bool> drop(weld.F.rows(), false);
-    for (int f : degenerate) drop[f] = true;
-    w.F.resize(weld.F.rows() - Eigen::Index(degenerate.size()), 3);
-    Eigen::Index k = 0;
-    for (Eigen::Index f = 0; f < weld.F.rows(); ++f) {
-      if (!drop[f]) w.F.row(k++) = weld.F.row(f);
-    }
-    w.actions.push_back(fmt::format(
-        "ignored {} degenerate faces in the solve (they stay in the output)", degenerate.size()));
+  if (clean.removed_degenerate_faces > 0) {
+    w.actions.push_back(fmt::format("ignored {} degenerate faces in the solve (they stay in the output)",
+                                    clean.removed_degenerate_faces));
   }
   if (w.F.rows() == 0) throw InvalidInputError("template: every face is degenerate");
   return w;

@@ -1,5 +1,7 @@
 #include "gg/deform/jacobian_deformer.h"
 
+#include "gg/mesh/connectivity.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <cmath>
@@ -61,14 +63,6 @@ void multiply_3(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
   }
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
 }  // namespace
 
 struct JacobianDeformer::Factor {
@@ -111,7 +105,6 @@ JacobianDeformer::JacobianDeformer(const MatX3d& V0, const MatX3i& F,
     : V0_(V0), F_(F) {
   validate_template(V0_, F_);
   const int nv = num_vertices();
-  const int nf = num_faces();
 
   G_ = grad(V0_, F_);
   areas_ = face_areas(V0_, F_);
@@ -119,30 +112,17 @@ JacobianDeformer::JacobianDeformer(const MatX3d& V0, const MatX3i& F,
   const SpMat B = (area3.asDiagonal() * G_).transpose();                         // Gᵀ A, #V by 3#F
   const SpMat L = B * G_;                                                        // Gᵀ A G
 
-  // Face-connected components by union-find over each face's vertices.
-  std::vector<int> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
+  // One pin per piece that the Laplacian couples: faces connected through shared vertices.
+  const Components pieces = build_connectivity(F_, nv).vertex_components;
+  const int num_comp = pieces.count;
   std::vector<bool> referenced(nv, false);
-  for (int f = 0; f < nf; ++f) {
-    const int r0 = find_root(parent, F_(f, 0));
-    for (int k = 0; k < 3; ++k) {
-      referenced[F_(f, k)] = true;
-      const int r = find_root(parent, F_(f, k));
-      if (r != r0) parent[r] = r0;
-    }
-  }
-  std::vector<int> component_of_root(nv, -1);
-  int num_comp = 0;
-  for (int f = 0; f < nf; ++f) {
-    const int r = find_root(parent, F_(f, 0));
-    if (component_of_root[r] < 0) component_of_root[r] = num_comp++;
-  }
+  for (int i = 0; i < nv; ++i) referenced[i] = pieces.vertex_component(i) >= 0;
   std::vector<int> comp(nv, -1);
   std::vector<Eigen::RowVector3d> centroid(num_comp, Eigen::RowVector3d::Zero());
   std::vector<int> count(num_comp, 0);
   for (int i = 0; i < nv; ++i) {
     if (!referenced[i]) continue;
-    comp[i] = component_of_root[find_root(parent, i)];
+    comp[i] = pieces.vertex_component(i);
     centroid[comp[i]] += V0_.row(i);
     ++count[comp[i]];
   }

@@ -46,21 +46,12 @@ Eigen::RowVector3d centroid(const MatX3d& V, const std::vector<int>& loop) {
 double multiview_silhouette_iou(const MatX3d& VA, const MatX3i& FA, const MatX3d& VB,
                                 const MatX3i& FB, int size) {
   const MatX3d A = unit_box_frame(VA).to_frame(VA), B = unit_box_frame(VB).to_frame(VB);
-  RenderOptions ro;
-  ro.antialias = false;
   double sum = 0.0;
   int n = 0;
   for (double elevation : {0.0, 30.0}) {
     for (int k = 0; k < 12; ++k) {
       const Camera cam = orbit_camera(30.0 * k, elevation, 4.0, 40.0, size, size);
-      const TargetView a = render_target_view(A, FA, cam, ro), b = render_target_view(B, FB, cam, ro);
-      long inter = 0, uni = 0;
-      for (std::size_t p = 0; p < a.alpha.data.size(); ++p) {
-        const bool ia = a.alpha.data[p] > 0.5, ib = b.alpha.data[p] > 0.5;
-        inter += ia && ib;
-        uni += ia || ib;
-      }
-      sum += uni == 0 ? 1.0 : double(inter) / double(uni);
+      sum += mask_iou(coverage_mask(A, FA, cam), coverage_mask(B, FB, cam));
       ++n;
     }
   }

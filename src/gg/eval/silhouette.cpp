@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
+#include "gg/render/camera.h"
+#include "gg/render/image_camera.h"
+#include "gg/render/rasterize.h"
 
 namespace gg {
 
@@ -15,38 +17,30 @@ SilhouetteWindow window_around(const MatX3d& A, const MatX3d& B, int size) {
   return {c.x() - 0.5 * side, c.y() - 0.5 * side, side, size};
 }
 
-cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindow& w) {
-  cv::Mat mask = cv::Mat::zeros(w.size, w.size, CV_8U);
-  constexpr int kShift = 4;  // sub-pixel precision for fillConvexPoly
-  const double s = w.size / w.side * (1 << kShift);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    cv::Point pts[3];
-    for (int k = 0; k < 3; ++k) {
-      const auto p = V.row(F(f, k));
-      // Image rows grow downward, so y is flipped.
-      pts[k] = cv::Point(int(std::lround((p.x() - w.x0) * s)),
-                         int(std::lround((w.y0 + w.side - p.y()) * s)));
-    }
-    cv::fillConvexPoly(mask, pts, 3, cv::Scalar(255), cv::LINE_8, kShift);
+cv::Mat coverage_mask(const MatX3d& V, const MatX3i& F, const Camera& camera) {
+  Rasterizer rasterizer;
+  RasterOutput out;
+  rasterizer.rasterize(clip_positions(V, camera), F, camera.width, camera.height, &out);
+  cv::Mat mask(camera.height, camera.width, CV_8U);
+  for (int y = 0; y < camera.height; ++y) {
+    unsigned char* row = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < camera.width; ++x) row[x] = out.tri[std::size_t(y) * camera.width + x] >= 0 ? 255 : 0;
   }
   return mask;
 }
 
 cv::Mat silhouette_in_image(const MatX3d& V, const MatX3i& F, const Eigen::Matrix<double, 2, 3>& A,
                             int width, int height) {
-  cv::Mat mask = cv::Mat::zeros(height, width, CV_8U);
-  constexpr int kShift = 4;
-  const double s = 1 << kShift;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    cv::Point pts[3];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d p = A * Eigen::Vector3d(V(F(f, k), 0), V(F(f, k), 1), 1.0);
-      // Pixel centres are at +0.5: fillConvexPoly's integer grid is the pixel centres.
-      pts[k] = cv::Point(int(std::lround((p.x() - 0.5) * s)), int(std::lround((p.y() - 0.5) * s)));
-    }
-    cv::fillConvexPoly(mask, pts, 3, cv::Scalar(255), cv::LINE_8, kShift);
-  }
-  return mask;
+  // The orthographic camera's depth range must hold the whole mesh (near/far at +-range).
+  const double range = V.rows() == 0 ? 1.0 : 2.0 * V.col(2).cwiseAbs().maxCoeff() + 1.0;
+  return coverage_mask(V, F, image_camera(A, width, height, range));
+}
+
+cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindow& w) {
+  // The window as an image: pixel = s (x - x0, y0 + side - y), rows growing downward.
+  const double s = w.size / w.side;
+  return silhouette_in_image(V, F, make_pixel_from_xy(s, -w.x0 * s, (w.y0 + w.side) * s), w.size,
+                             w.size);
 }
 
 double mask_iou(const cv::Mat& a, const cv::Mat& b) {

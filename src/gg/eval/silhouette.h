@@ -1,10 +1,12 @@
 // Front-view silhouettes for evaluation: orthographic projection along -Z (the front faces +Z)
-// into a square window of the XY plane, filled triangle by triangle, and the IoU of two masks.
+// into a square window of the XY plane or through an image's pixel_from_xy, drawn by the
+// differentiable rasterizer under its pixel convention, and the one IoU of two masks.
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include "gg/mesh/tri_mesh.h"
+#include "gg/render/camera.h"
 
 namespace gg {
 
@@ -16,6 +18,11 @@ struct SilhouetteWindow {
 
 // A window that contains the XY bounding boxes of both vertex sets with a 5% margin.
 SilhouetteWindow window_around(const MatX3d& A, const MatX3d& B, int size);
+
+// 8-bit mask (camera.width x camera.height, 255 inside) of the pixels whose centre the mesh covers
+// in `camera`, drawn by the rasterizer the losses use (gg::Rasterizer: pixel centres at +0.5,
+// watertight edges). Every evaluation silhouette below is one of these.
+cv::Mat coverage_mask(const MatX3d& V, const MatX3i& F, const Camera& camera);
 
 // 8-bit mask (255 inside) of the mesh's front orthographic silhouette.
 cv::Mat front_silhouette(const MatX3d& V, const MatX3i& F, const SilhouetteWindow& w);

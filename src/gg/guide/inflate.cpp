@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
-#include "gg/geometry/cotmatrix.h"
-#include "gg/geometry/massmatrix.h"
+#include "gg/geometry/dirichlet_poisson.h"
+#include "gg/geometry/umbrella_smooth.h"
 #include "gg/mesh/boundary_loops.h"
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
+#include "gg/mesh/polyline.h"
+#include "gg/mesh/split_edges.h"
 
 namespace gg {
 namespace {
@@ -251,142 +251,53 @@ InflateResult inflate_mask(const cv::Mat& mask, const InflateOptions& options) {
   for (size_t f = 0; f < tris.size(); ++f) {
     for (int k = 0; k < 3; ++k) F2(static_cast<Eigen::Index>(f), k) = tris[f][k];
   }
+  MatX3d V2 = MatX3d::Zero(static_cast<Eigen::Index>(vx.size()), 3);
+  for (size_t v = 0; v < vx.size(); ++v) {
+    V2(static_cast<Eigen::Index>(v), 0) = vx[v];
+    V2(static_cast<Eigen::Index>(v), 1) = vy[v];
+  }
   {
-    const EdgeTopology topo = build_edge_topology(F2);
-    std::vector<int> mid(static_cast<size_t>(topo.num_edges()), -1);
-    bool any = false;
-    for (int e = 0; e < topo.num_edges(); ++e) {
-      const int a = topo.E(e, 0), b = topo.E(e, 1);
-      if (topo.num_edge_faces(e) == 2 && rim[a] && rim[b]) {
-        mid[e] = static_cast<int>(vx.size());
-        vx.push_back(0.5 * (vx[a] + vx[b]));
-        vy.push_back(0.5 * (vy[a] + vy[b]));
-        rim.push_back(0);
-        any = true;
-      }
+    const Connectivity conn = build_connectivity(F2, static_cast<int>(V2.rows()));
+    std::vector<bool> split(static_cast<size_t>(conn.num_edges()), false);
+    for (int e = 0; e < conn.num_edges(); ++e) {
+      split[static_cast<size_t>(e)] = conn.num_edge_faces(e) == 2 && rim[conn.E(e, 0)] && rim[conn.E(e, 1)];
     }
-    if (any) {
-      std::vector<std::array<int, 3>> out;
-      out.reserve(tris.size() + 64);
-      for (Eigen::Index f = 0; f < F2.rows(); ++f) {
-        const std::array<int, 3> v{F2(f, 0), F2(f, 1), F2(f, 2)};
-        const std::array<int, 3> m{mid[topo.FE(f, 0)], mid[topo.FE(f, 1)], mid[topo.FE(f, 2)]};
-        const int n_split = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
-        if (n_split == 0) {
-          out.push_back(v);
-        } else if (n_split == 3) {
-          out.push_back({v[0], m[0], m[2]});
-          out.push_back({m[0], v[1], m[1]});
-          out.push_back({m[2], m[1], v[2]});
-          out.push_back({m[0], m[1], m[2]});
-        } else if (n_split == 1) {
-          const int k = m[0] >= 0 ? 0 : (m[1] >= 0 ? 1 : 2);
-          const int a = v[k], b = v[(k + 1) % 3], c = v[(k + 2) % 3], mk = m[k];
-          out.push_back({a, mk, c});
-          out.push_back({mk, b, c});
-        } else {
-          // Edges k and k+1 split, edge k+2 kept.
-          const int k = m[0] < 0 ? 1 : (m[1] < 0 ? 2 : 0);
-          const int a = v[k], b = v[(k + 1) % 3], c = v[(k + 2) % 3];
-          const int mk = m[k], mk1 = m[(k + 1) % 3];
-          out.push_back({mk, b, mk1});
-          out.push_back({a, mk, mk1});
-          out.push_back({a, mk1, c});
-        }
-      }
-      tris.swap(out);
-      F2.resize(static_cast<Eigen::Index>(tris.size()), 3);
-      for (size_t f = 0; f < tris.size(); ++f) {
-        for (int k = 0; k < 3; ++k) F2(static_cast<Eigen::Index>(f), k) = tris[f][k];
-      }
-    }
+    EdgeSplit cut = split_edges(V2, F2, conn, split);
+    V2 = std::move(cut.V);
+    F2 = std::move(cut.F);
+    rim.resize(static_cast<size_t>(V2.rows()), 0);
   }
-
-  const int nv = static_cast<int>(vx.size());
-  MatX3d V2 = MatX3d::Zero(nv, 3);
-  for (int v = 0; v < nv; ++v) {
-    V2(v, 0) = vx[v];
-    V2(v, 1) = vy[v];
-  }
+  const int nv = static_cast<int>(V2.rows());
 
   // Rim smoothing along the loops, each vertex kept near its grid position.
   const double max_shift = kRimMaxShift * cs / S;
-  const std::vector<BoundaryLoop> loops = boundary_loops(V2, F2);
-  for (const BoundaryLoop& loop : loops) {
+  for (const BoundaryLoop& loop : boundary_loops(V2, F2)) {
     const int n = static_cast<int>(loop.vertices.size());
-    if (n < 3) continue;
-    Eigen::MatrixX2d P(n, 2), P0(n, 2);
+    Eigen::MatrixX2d P0(n, 2);
     for (int k = 0; k < n; ++k) P0.row(k) = V2.row(loop.vertices[k]).head<2>();
-    P = P0;
-    for (int pass = 0; pass < options.rim_smoothing; ++pass) {
-      Eigen::MatrixX2d Q(n, 2);
-      for (int k = 0; k < n; ++k) {
-        Q.row(k) = 0.5 * P.row(k) + 0.25 * (P.row((k + n - 1) % n) + P.row((k + 1) % n));
-        const Eigen::RowVector2d d = Q.row(k) - P0.row(k);
-        const double len = d.norm();
-        if (len > max_shift) Q.row(k) = P0.row(k) + d * (max_shift / len);
-      }
-      P.swap(Q);
-    }
+    const Eigen::MatrixX2d P = smooth_closed_polyline(P0, options.rim_smoothing, max_shift);
     for (int k = 0; k < n; ++k) V2.row(loop.vertices[k]).head<2>() = P.row(k);
   }
 
   // Interior relaxation (neighbour averages, rim fixed) so triangles next to the moved rim do not
   // become slivers; a regular grid interior is a fixed point.
+  std::vector<bool> on_rim(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) on_rim[static_cast<size_t>(v)] = rim[v] != 0;
   if (options.rim_smoothing > 0) {
-    const EdgeTopology topo = build_edge_topology(F2);
-    std::vector<std::vector<int>> nbr(static_cast<size_t>(nv));
-    for (int e = 0; e < topo.num_edges(); ++e) {
-      nbr[topo.E(e, 0)].push_back(topo.E(e, 1));
-      nbr[topo.E(e, 1)].push_back(topo.E(e, 0));
-    }
-    for (int pass = 0; pass < options.rim_smoothing; ++pass) {
-      MatX3d W = V2;
-      for (int v = 0; v < nv; ++v) {
-        if (rim[v] || nbr[v].empty()) continue;
-        Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
-        for (int u : nbr[v]) s += V2.row(u);
-        W.row(v) = s / static_cast<double>(nbr[v].size());
-      }
-      V2.swap(W);
-    }
+    V2 = umbrella_smooth(V2, build_connectivity(F2, nv), on_rim, options.rim_smoothing);
   }
 
-  // Poisson problem: K h = M 1 on interior vertices, h = 0 on the rim (K positive semidefinite).
-  const Eigen::SparseMatrix<double> K = cotmatrix(V2, F2);
-  const Eigen::SparseMatrix<double> M = massmatrix(V2, F2, MassMatrixType::kVoronoi);
+  // Poisson problem: -Δh = 1 inside, h = 0 on the rim.
   std::vector<int> interior_index(static_cast<size_t>(nv), -1);
   int n_int = 0;
   for (int v = 0; v < nv; ++v) {
     if (!rim[v]) interior_index[v] = n_int++;
   }
   if (n_int == 0) throw InvalidInputError("inflate_mask: the mask has no interior to inflate");
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<size_t>(K.nonZeros()));
-  for (int c = 0; c < K.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) {
-      const int r = interior_index[it.row()], q = interior_index[it.col()];
-      if (r >= 0 && q >= 0) trip.emplace_back(r, q, it.value());
-    }
-  }
-  Eigen::SparseMatrix<double> Kii(n_int, n_int);
-  Kii.setFromTriplets(trip.begin(), trip.end());
-  Eigen::VectorXd rhs(n_int);
-  const Eigen::VectorXd mdiag = M.diagonal();
-  for (int v = 0; v < nv; ++v) {
-    if (interior_index[v] >= 0) rhs(interior_index[v]) = mdiag(v);
-  }
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(Kii);
-  if (llt.info() != Eigen::Success) {
-    throw SolverError("inflate_mask: the Poisson matrix is not positive definite");
-  }
-  const Eigen::VectorXd hi = llt.solve(rhs);
-  if (llt.info() != Eigen::Success || !hi.allFinite()) {
-    throw SolverError("inflate_mask: the Poisson solve failed");
-  }
+  const Eigen::VectorXd h = solve_dirichlet_poisson(V2, F2, on_rim, Eigen::VectorXd::Ones(nv));
   Eigen::VectorXd zf = Eigen::VectorXd::Zero(nv);
   for (int v = 0; v < nv; ++v) {
-    if (interior_index[v] >= 0) zf(v) = std::sqrt(std::max(hi(interior_index[v]), 0.0));
+    if (interior_index[v] >= 0) zf(v) = std::sqrt(std::max(h(v), 0.0));
   }
   const double width = V2.col(0).maxCoeff() - V2.col(0).minCoeff();
   const double zmax = zf.maxCoeff();

@@ -23,7 +23,7 @@ Eigen::Vector3d polygon_vector_area(const Eigen::Ref<const MatX3d>& V,
 
 std::vector<BoundaryLoop> boundary_loops(const Eigen::Ref<const MatX3d>& V,
                                          const Eigen::Ref<const MatX3i>& F,
-                                         const EdgeTopology& topo) {
+                                         const Connectivity& topo) {
   // Boundary half-edges (face f, corner k): from F(f,k) to F(f,(k+1)%3), indexed by edge order.
   struct Half {
     int f, k, from, to;
@@ -113,7 +113,7 @@ std::vector<BoundaryLoop> boundary_loops(const Eigen::Ref<const MatX3d>& V,
 
 std::vector<BoundaryLoop> boundary_loops(const Eigen::Ref<const MatX3d>& V,
                                          const Eigen::Ref<const MatX3i>& F) {
-  return boundary_loops(V, F, build_edge_topology(F));
+  return boundary_loops(V, F, build_connectivity(F, static_cast<int>(V.rows())));
 }
 
 }  // namespace gg

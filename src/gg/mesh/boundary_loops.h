@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -31,7 +31,7 @@ Eigen::Vector3d polygon_vector_area(const Eigen::Ref<const MatX3d>& V, const std
 // first boundary edge in edge order and start at that edge; the result is deterministic.
 std::vector<BoundaryLoop> boundary_loops(const Eigen::Ref<const MatX3d>& V,
                                          const Eigen::Ref<const MatX3i>& F,
-                                         const EdgeTopology& topo);
+                                         const Connectivity& topo);
 std::vector<BoundaryLoop> boundary_loops(const Eigen::Ref<const MatX3d>& V,
                                          const Eigen::Ref<const MatX3i>& F);
 

@@ -11,6 +11,8 @@
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
+#include "gg/mesh/delaunay_2d.h"
+#include "gg/mesh/polyline.h"
 #include "gg/mesh/primitives.h"
 
 namespace gg {
@@ -24,191 +26,6 @@ struct Piece {
   std::vector<P2> pts;
   bool seam = false;
 };
-
-// Rounds the interior corners of a polyline with circular arcs of the given radius.
-std::vector<P2> rounded(const std::vector<P2>& p, double radius) {
-  if (p.size() < 3 || radius <= 0) return p;
-  std::vector<P2> out = {p.front()};
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    const P2 a = (p[i - 1] - p[i]).normalized(), b = (p[i + 1] - p[i]).normalized();
-    const double ang = std::acos(std::clamp(a.dot(b), -1.0, 1.0));  // interior angle at the corner
-    const double t = radius / std::tan(0.5 * ang);                  // tangent length
-    const P2 s = p[i] + a * t, e = p[i] + b * t;
-    const P2 c = p[i] + (a + b).normalized() * (radius / std::sin(0.5 * ang));
-    double a0 = std::atan2(s.y() - c.y(), s.x() - c.x());
-    double a1 = std::atan2(e.y() - c.y(), e.x() - c.x());
-    double da = a1 - a0;
-    while (da > std::numbers::pi) da -= 2 * std::numbers::pi;
-    while (da < -std::numbers::pi) da += 2 * std::numbers::pi;
-    const int n = 24;
-    for (int k = 0; k <= n; ++k) {
-      const double th = a0 + da * k / n;
-      out.push_back(c + radius * P2(std::cos(th), std::sin(th)));
-    }
-  }
-  out.push_back(p.back());
-  return out;
-}
-
-std::vector<P2> arc_points(P2 c, double rx, double ry, double t0, double t1, int n = 48) {
-  std::vector<P2> out;
-  for (int k = 0; k <= n; ++k) {
-    const double t = t0 + (t1 - t0) * k / n;
-    out.push_back(c + P2(rx * std::cos(t), ry * std::sin(t)));
-  }
-  return out;
-}
-
-// Points along a polyline at (nearly) equal arc-length spacing close to h, endpoints included.
-std::vector<P2> resample(const std::vector<P2>& p, double h) {
-  std::vector<double> s = {0.0};
-  for (std::size_t i = 1; i < p.size(); ++i) s.push_back(s.back() + (p[i] - p[i - 1]).norm());
-  const int n = std::max(1, static_cast<int>(std::lround(s.back() / h)));
-  std::vector<P2> out;
-  std::size_t j = 1;
-  for (int k = 0; k <= n; ++k) {
-    const double t = s.back() * k / n;
-    while (j + 1 < p.size() && s[j] < t) ++j;
-    const double seg = s[j] - s[j - 1];
-    const double w = seg > 0 ? std::clamp((t - s[j - 1]) / seg, 0.0, 1.0) : 0.0;
-    out.push_back(p[j - 1] + w * (p[j] - p[j - 1]));
-  }
-  out.front() = p.front();
-  out.back() = p.back();
-  return out;
-}
-
-double orient(const P2& a, const P2& b, const P2& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
-bool in_circle(const P2& a, const P2& b, const P2& c, const P2& d) {
-  const double adx = a.x() - d.x(), ady = a.y() - d.y();
-  const double bdx = b.x() - d.x(), bdy = b.y() - d.y();
-  const double cdx = c.x() - d.x(), cdy = c.y() - d.y();
-  const double det = (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) -
-                     (bdx * bdx + bdy * bdy) * (adx * cdy - cdx * ady) +
-                     (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
-  return det > 0;
-}
-
-// Bowyer-Watson Delaunay triangulation of points (inserted in the given order), counter-clockwise
-// triangles. Neighbour i of a triangle lies across the edge opposite its vertex i.
-std::vector<Eigen::Vector3i> delaunay(const std::vector<P2>& in) {
-  struct Tri {
-    int v[3];
-    int n[3];
-    bool alive;
-  };
-  std::vector<P2> P = in;
-  const int np = static_cast<int>(in.size());
-  Eigen::AlignedBox2d box;
-  for (const P2& p : in) box.extend(p);
-  const P2 c = box.center();
-  const double r = 50.0 * box.sizes().maxCoeff() + 1.0;
-  P.push_back(c + P2(-2 * r, -r));
-  P.push_back(c + P2(2 * r, -r));
-  P.push_back(c + P2(0, 2 * r));
-  std::vector<Tri> T;
-  T.push_back({{np, np + 1, np + 2}, {-1, -1, -1}, true});
-  int last = 0;
-  std::vector<int> cavity, stack;
-  std::vector<int> mark;
-  struct Bnd {
-    int a, b, out;
-  };
-  std::vector<Bnd> bnd;
-  for (int ip = 0; ip < np; ++ip) {
-    const P2& p = P[ip];
-    // Visibility walk to the triangle containing p.
-    int t = last;
-    for (int steps = 0;; ++steps) {
-      int next = -1;
-      for (int i = 0; i < 3 && next < 0; ++i) {
-        if (orient(P[T[t].v[(i + 1) % 3]], P[T[t].v[(i + 2) % 3]], p) < 0) next = T[t].n[i];
-      }
-      if (next < 0) break;
-      t = next;
-      if (steps > 4 * static_cast<int>(T.size())) throw TopologyError("garment_shapes: Delaunay walk failed");
-    }
-    mark.resize(T.size(), 0);
-    cavity.clear();
-    stack = {t};
-    mark[t] = 1;
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      cavity.push_back(u);
-      for (int i = 0; i < 3; ++i) {
-        const int nb = T[u].n[i];
-        if (nb < 0 || mark[nb]) continue;
-        if (in_circle(P[T[nb].v[0]], P[T[nb].v[1]], P[T[nb].v[2]], p)) {
-          mark[nb] = 1;
-          stack.push_back(nb);
-        }
-      }
-    }
-    bnd.clear();
-    for (int u : cavity) {
-      for (int i = 0; i < 3; ++i) {
-        const int nb = T[u].n[i];
-        if (nb >= 0 && mark[nb]) continue;
-        bnd.push_back({T[u].v[(i + 1) % 3], T[u].v[(i + 2) % 3], nb});
-      }
-    }
-    for (int u : cavity) {
-      T[u].alive = false;
-      mark[u] = 0;
-    }
-    const int first = static_cast<int>(T.size());
-    for (const Bnd& e : bnd) {
-      const int id = static_cast<int>(T.size());
-      T.push_back({{e.a, e.b, ip}, {-1, -1, e.out}, true});
-      if (e.out >= 0) {
-        for (int i = 0; i < 3; ++i) {
-          const int oa = T[e.out].v[(i + 1) % 3], ob = T[e.out].v[(i + 2) % 3];
-          if (oa == e.b && ob == e.a) T[e.out].n[i] = id;
-        }
-      }
-    }
-    // Link the new triangles around p: (a,b,p)'s edge b->p meets the triangle starting at b.
-    const int count = static_cast<int>(T.size()) - first;
-    for (int x = first; x < first + count; ++x) {
-      for (int y = first; y < first + count; ++y) {
-        if (T[y].v[0] == T[x].v[1]) T[x].n[0] = y;  // across edge (b, p)
-        if (T[y].v[1] == T[x].v[0]) T[x].n[1] = y;  // across edge (p, a)
-      }
-    }
-    last = first;
-  }
-  std::vector<Eigen::Vector3i> out;
-  for (const Tri& t : T) {
-    if (!t.alive || t.v[0] >= np || t.v[1] >= np || t.v[2] >= np) continue;
-    out.emplace_back(t.v[0], t.v[1], t.v[2]);
-  }
-  return out;
-}
-
-bool inside_polygon(const std::vector<P2>& poly, const P2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const P2& a = poly[i];
-    const P2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
-double segment_distance(const P2& p, const P2& a, const P2& b, P2* closest = nullptr) {
-  const P2 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  const P2 q = a + t * ab;
-  if (closest) *closest = q;
-  return (p - q).norm();
-}
 
 // How the two panels are rounded apart: a seam rolls over a quarter circle of radius `roll`
 // (vertical tangent at the seam, so front and back meet smoothly), then the panel rises by up
@@ -230,7 +47,7 @@ PanelMesh mesh_panel(const std::vector<Piece>& pieces, double h, int smoothing) 
   PanelMesh m;
   std::vector<P2> poly;  // the outline, as sampled
   for (const Piece& pc : pieces) {
-    const std::vector<P2> s = resample(pc.pts, h);
+    const std::vector<P2> s = resample_polyline(pc.pts, h);
     for (std::size_t i = 0; i + 1 < s.size(); ++i) {
       poly.push_back(s[i]);
       m.on_seam.push_back(pc.seam);
@@ -252,17 +69,17 @@ PanelMesh mesh_panel(const std::vector<Piece>& pieces, double h, int smoothing) 
   for (double y = box.min().y() + 0.5 * dy; y < box.max().y(); y += dy, ++row) {
     for (double x = box.min().x() + (row % 2 ? 0.5 * h : 0.0); x < box.max().x(); x += h) {
       const P2 p(x, y);
-      if (!inside_polygon(poly, p)) continue;
+      if (!point_in_polygon(poly, p)) continue;
       double d = 1e30;
-      for (int i = 0; i < nb; ++i) d = std::min(d, segment_distance(p, poly[i], poly[(i + 1) % nb]));
+      for (int i = 0; i < nb; ++i) d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % nb]));
       if (d >= 0.65 * h) pts.push_back(p);
     }
   }
   m.on_seam.resize(pts.size(), 0);
-  std::vector<Eigen::Vector3i> all = delaunay(pts);
+  std::vector<Eigen::Vector3i> all = delaunay_triangulation(pts);
   for (const auto& t : all) {
     const P2 c = (pts[t[0]] + pts[t[1]] + pts[t[2]]) / 3.0;
-    if (inside_polygon(poly, c)) m.tris.push_back(t);
+    if (point_in_polygon(poly, c)) m.tris.push_back(t);
   }
   // Every outline segment must be an edge of exactly one kept triangle, and no interior edge may
   // join two seam vertices (front and back would then share it with four faces).
@@ -291,7 +108,7 @@ PanelMesh mesh_panel(const std::vector<Piece>& pieces, double h, int smoothing) 
       next[v] = s / double(nbr[v].size());
     }
     bool ok = true;
-    for (const auto& t : m.tris) ok = ok && orient(next[t[0]], next[t[1]], next[t[2]]) > 0;
+    for (const auto& t : m.tris) ok = ok && orient2d(next[t[0]], next[t[1]], next[t[2]]) > 0;
     if (!ok) break;
     pts = std::move(next);
   }
@@ -345,7 +162,7 @@ TriMesh build_garment(const std::vector<Piece>& pieces, const GarmentShapeOption
     P2 q = p;
     for (const auto& [a, b] : seams) {
       P2 cq;
-      const double dd = segment_distance(p, a, b, &cq);
+      const double dd = point_segment_distance(p, a, b, &cq);
       if (dd < d) d = dd, q = cq;
     }
     if (pm.on_seam[v]) d = 0, q = p;
@@ -413,13 +230,13 @@ TriMesh make_tshirt_mesh(const GarmentShapeOptions& o) {
   const P2 cuff_top = shoulder + 0.25 * d, cuff_bottom = armpit + 0.13 * d;
   const P2 cuff_dir = (cuff_top - cuff_bottom).normalized();
   const P2 cuff_b = cuff_top - cuff_dir * 0.19;  // a 0.19 m wide cuff
-  const std::vector<P2> side = rounded({P2(0.26, 0), armpit, cuff_b}, 0.04);
+  const std::vector<P2> side = round_corners({P2(0.26, 0), armpit, cuff_b}, 0.04);
   std::vector<Piece> pieces;
   pieces.push_back({{P2(-0.26, 0), P2(0.26, 0)}, false});                 // hem
   pieces.push_back({side, true});                                         // side + underarm
   pieces.push_back({{cuff_b, cuff_top}, false});                          // right cuff
   pieces.push_back({{cuff_top, shoulder, P2(0.085, 0.70)}, true});        // sleeve top + shoulder
-  pieces.push_back({arc_points(P2(0, 0.70), 0.085, 0.09, 0.0, -std::numbers::pi), false});  // neck
+  pieces.push_back({ellipse_arc(P2(0, 0.70), 0.085, 0.09, 0.0, -std::numbers::pi), false});  // neck
   pieces.push_back({mirrored({cuff_top, shoulder, P2(0.085, 0.70)}), true});
   pieces.push_back({mirrored({cuff_b, cuff_top}), false});
   pieces.push_back({mirrored(side), true});
@@ -431,7 +248,7 @@ TriMesh make_trousers_mesh(const GarmentShapeOptions& o) {
   std::vector<Piece> pieces;
   const std::vector<P2> outer = {P2(0.23, 0), P2(0.22, 0.80), P2(0.19, 1.0)};
   pieces.push_back({{P2(-0.23, 0), P2(-0.05, 0)}, false});                                 // left leg
-  pieces.push_back({rounded({P2(-0.05, 0), P2(0, 0.70), P2(0.05, 0)}, 0.03), true});      // inseams
+  pieces.push_back({round_corners({P2(-0.05, 0), P2(0, 0.70), P2(0.05, 0)}, 0.03), true});      // inseams
   pieces.push_back({{P2(0.05, 0), P2(0.23, 0)}, false});                                   // right leg
   pieces.push_back({outer, true});
   pieces.push_back({{P2(0.19, 1.0), P2(-0.19, 1.0)}, false});                              // waist
@@ -468,7 +285,7 @@ std::vector<Piece> sleeveless(const std::vector<P2>& right_side, P2 armpit, P2 s
   }
   pieces.push_back({arm, false});
   pieces.push_back({{strap_out, strap_in}, true});
-  pieces.push_back({arc_points(P2(0, strap_in.y()), strap_in.x(), neck_depth, 0.0,
+  pieces.push_back({ellipse_arc(P2(0, strap_in.y()), strap_in.x(), neck_depth, 0.0,
                                -std::numbers::pi), false});
   pieces.push_back({mirrored({strap_out, strap_in}), true});
   pieces.push_back({mirrored(arm), false});

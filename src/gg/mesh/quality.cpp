@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
 
 namespace gg {
 
@@ -64,7 +64,7 @@ QualityReport analyze_quality(const Eigen::Ref<const MatX3d>& V,
   q.min_angle = summarize(q.min_angle_deg);
   q.aspect_stats = summarize(q.aspect);
 
-  const EdgeTopology t = build_edge_topology(F);
+  const Connectivity t = build_connectivity(F, static_cast<int>(V.rows()));
   if (t.num_edges() > 0) {
     Eigen::VectorXd len(t.num_edges());
     for (int e = 0; e < t.num_edges(); ++e) len(e) = (V.row(t.E(e, 0)) - V.row(t.E(e, 1))).norm();

@@ -29,7 +29,7 @@ std::vector<int> degenerate_faces(const Eigen::Ref<const MatX3d>& V,
   return out;
 }
 
-std::vector<int> nonmanifold_vertices(const Eigen::Ref<const MatX3i>& F, const EdgeTopology& topo,
+std::vector<int> nonmanifold_vertices(const Eigen::Ref<const MatX3i>& F, const Connectivity& topo,
                                       int num_vertices) {
   const int nf = static_cast<int>(F.rows());
   std::vector<int> start(num_vertices + 1, 0), vf;
@@ -89,7 +89,7 @@ TopologyReport analyze_topology(const Eigen::Ref<const MatX3d>& V,
   TopologyReport r;
   r.num_vertices = nv;
   r.num_faces = static_cast<int>(F.rows());
-  r.edges = build_edge_topology(F);
+  r.edges = build_connectivity(F, nv);
   r.num_edges = r.edges.num_edges();
   for (int e = 0; e < r.num_edges; ++e) {
     const int n = r.edges.num_edge_faces(e);
@@ -107,7 +107,7 @@ TopologyReport analyze_topology(const Eigen::Ref<const MatX3d>& V,
   }
   r.nonmanifold_vertices = nonmanifold_vertices(F, r.edges, nv);
   r.boundary_loops = boundary_loops(V, F, r.edges);
-  r.components = connected_components(F, r.edges, nv);
+  r.components = r.edges.edge_components;
 
   std::vector<char> referenced(nv, 0);
   for (Eigen::Index i = 0; i < F.size(); ++i) referenced[F.data()[i]] = 1;

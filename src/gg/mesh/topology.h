@@ -9,8 +9,7 @@
 #include <Eigen/Core>
 
 #include "gg/mesh/boundary_loops.h"
-#include "gg/mesh/components.h"
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg {
@@ -20,7 +19,7 @@ struct TopologyReport {
   int num_referenced_vertices = 0;  // vertices used by at least one face
   int num_faces = 0;
   int num_edges = 0;
-  EdgeTopology edges;
+  Connectivity edges;
 
   std::vector<int> boundary_edges;      // edges with exactly one face
   std::vector<int> nonmanifold_edges;   // edges with more than two faces
@@ -48,7 +47,7 @@ std::vector<int> degenerate_faces(const Eigen::Ref<const MatX3d>& V,
                                   const Eigen::Ref<const MatX3i>& F);
 
 // Vertices whose incident faces form more than one fan around them.
-std::vector<int> nonmanifold_vertices(const Eigen::Ref<const MatX3i>& F, const EdgeTopology& topo,
+std::vector<int> nonmanifold_vertices(const Eigen::Ref<const MatX3i>& F, const Connectivity& topo,
                                       int num_vertices);
 
 // Analyses (V, F). Throws InvalidInputError if F references a vertex outside V.

@@ -30,7 +30,7 @@ struct Crossing {
 struct Context {
   const RasterOutput& rast;
   const Eigen::Ref<const MatX3i>& F;
-  const RasterTopology& topo;
+  const Connectivity& topo;
   const std::vector<Eigen::Vector2d>& screen;
 };
 
@@ -227,38 +227,6 @@ inline void receiver(const Crossing& c, std::size_t* recv, std::size_t* src, dou
 
 }  // namespace
 
-RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F) {
-  RasterTopology topo;
-  const int nf = static_cast<int>(F.rows());
-  topo.opposite.setConstant(nf, 3, -1);
-  topo.adjacent.setConstant(nf, 3, -1);
-  // undirected edge -> (face, local edge) of the first face seen, or a count of -2 if > 2 faces
-  std::unordered_map<std::uint64_t, std::array<int, 3>> edges;  // face0, edge0, count
-  edges.reserve(std::size_t(nf) * 2);
-  auto key = [](int a, int b) {
-    if (a > b) std::swap(a, b);
-    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-  };
-  for (int f = 0; f < nf; ++f) {
-    for (int e = 0; e < 3; ++e) {
-      auto [it, inserted] = edges.try_emplace(key(F(f, e), F(f, (e + 1) % 3)), std::array<int, 3>{f, e, 1});
-      if (!inserted) ++it->second[2];
-    }
-  }
-  for (int f = 0; f < nf; ++f) {
-    for (int e = 0; e < 3; ++e) {
-      const auto& rec = edges.at(key(F(f, e), F(f, (e + 1) % 3)));
-      if (rec[2] != 2 || rec[0] == f) continue;
-      const int g = rec[0], ge = rec[1];
-      topo.opposite(f, e) = F(g, (ge + 2) % 3);
-      topo.opposite(g, ge) = F(f, (e + 2) % 3);
-      topo.adjacent(f, e) = g;
-      topo.adjacent(g, ge) = f;
-    }
-  }
-  return topo;
-}
-
 Antialiaser::Antialiaser() : impl_(std::make_unique<Impl>()) {}
 Antialiaser::~Antialiaser() = default;
 Antialiaser::Antialiaser(const Antialiaser&) : impl_(std::make_unique<Impl>()) {}
@@ -269,7 +237,7 @@ Antialiaser& Antialiaser::operator=(const Antialiaser&) {
 
 void Antialiaser::forward(const std::vector<double>& color, int channels,
                           const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
-                          const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology,
+                          const Eigen::Ref<const MatX3i>& F, const Connectivity& topology,
                           std::vector<double>* out) {
   const int W = rast.width, H = rast.height, C = channels;
   if (color.size() != std::size_t(rast.num_pixels()) * C)
@@ -346,25 +314,6 @@ void Antialiaser::backward(const std::vector<double>& color, int channels,
     (*d_clip)(v, 1) += -g[1] * 0.5 * H / w;
     (*d_clip)(v, 3) += -g[0] * 0.5 * W * x / (w * w) + g[1] * 0.5 * H * y / (w * w);
   });
-}
-
-std::vector<double> antialias(const std::vector<double>& color, int channels,
-                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
-                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology) {
-  Antialiaser a;
-  std::vector<double> out;
-  a.forward(color, channels, rast, clip, F, topology, &out);
-  return out;
-}
-
-void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
-                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-                        const RasterTopology& topology, const std::vector<double>& d_out,
-                        std::vector<double>* d_color, MatX4d* d_clip) {
-  Antialiaser a;
-  std::vector<double> out;
-  a.forward(color, channels, rast, clip, F, topology, &out);
-  a.backward(color, channels, clip, d_out, d_color, d_clip);
 }
 
 }  // namespace gg

@@ -16,18 +16,10 @@
 
 #include <Eigen/Core>
 
+#include "gg/mesh/connectivity.h"
 #include "gg/render/rasterize.h"
 
 namespace gg {
-
-// Per face and edge, the vertex of the neighbouring triangle across that edge; -1 on boundary and
-// non-manifold edges. Edge k of face f runs from F(f, k) to F(f, (k + 1) % 3). Topology is fixed
-// during an optimisation, so build this once per mesh.
-struct RasterTopology {
-  MatX3i opposite;  // #F by 3
-  MatX3i adjacent;  // #F by 3: the neighbouring face across each edge, -1 where none
-};
-RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F);
 
 // Blending rule for a pair (A = pixel holding the front triangle, B = the other one) whose
 // silhouette edge crosses the segment between their centres at t in [0, 1] (0 at A's centre):
@@ -35,11 +27,6 @@ RasterTopology build_raster_topology(const Eigen::Ref<const MatX3i>& F);
 // becomes B + (t - 1/2)(A - B); if t < 1/2, A is uncovered over (1/2 - t) and becomes
 // A + (1/2 - t)(B - A). Every pixel adds the changes from its (up to four) pairs.
 //
-// color: `channels` values per pixel (row-major, interleaved); clip, F: as given to rasterize.
-std::vector<double> antialias(const std::vector<double>& color, int channels,
-                              const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
-                              const Eigen::Ref<const MatX3i>& F, const RasterTopology& topology);
-
 // The op with its buffers kept between calls (one instance per concurrent view): backward() reuses
 // the crossings found by the last forward(), which must have been given the same inputs. Copies
 // start with empty buffers.
@@ -52,7 +39,7 @@ class Antialiaser {
 
   void forward(const std::vector<double>& color, int channels, const RasterOutput& rast,
                const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-               const RasterTopology& topology, std::vector<double>* out);
+               const Connectivity& topology, std::vector<double>* out);
   // d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds dL/dclip to *d_clip.
   void backward(const std::vector<double>& color, int channels,
                 const Eigen::Ref<const MatX4d>& clip, const std::vector<double>& d_out,
@@ -62,12 +49,5 @@ class Antialiaser {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// Backward of antialias. d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds the
-// silhouette gradient dL/dclip to *d_clip (#V by 4, sized by the caller).
-void antialias_backward(const std::vector<double>& color, int channels, const RasterOutput& rast,
-                        const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-                        const RasterTopology& topology, const std::vector<double>& d_out,
-                        std::vector<double>* d_color, MatX4d* d_clip);
 
 }  // namespace gg

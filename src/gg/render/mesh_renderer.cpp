@@ -6,7 +6,7 @@
 namespace gg {
 
 MeshRenderer::MeshRenderer(const Eigen::Ref<const MatX3i>& F)
-    : F_(F), topology_(std::make_shared<RasterTopology>(build_raster_topology(F))) {
+    : F_(F), topology_(std::make_shared<Connectivity>(build_connectivity(F))) {
   if (F_.rows() == 0) throw InvalidInputError("MeshRenderer: the mesh has no faces");
 }
 

@@ -68,7 +68,7 @@ class MeshRenderer {
 
  private:
   MatX3i F_;
-  std::shared_ptr<const RasterTopology> topology_;
+  std::shared_ptr<const Connectivity> topology_;
   Rasterizer rasterizer_;
   Antialiaser antialiaser_;
   RasterOutput rast_;

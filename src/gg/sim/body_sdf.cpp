@@ -10,7 +10,7 @@
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
 #include "gg/geometry/bvh.h"
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
 
 namespace gg::sim {
 namespace {
@@ -72,7 +72,7 @@ struct Pseudonormals {
         vertex[F(f, k)] += ang * face[f];
       }
     }
-    const EdgeTopology topo = build_edge_topology(F);
+    const Connectivity topo = build_connectivity(F);
     for (int e = 0; e < topo.num_edges(); ++e) {
       Vec3 n = Vec3::Zero();
       for (int i = topo.edge_face_start[e]; i < topo.edge_face_start[e + 1]; ++i) {

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "gg/mesh/edges.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/sim/cloth_energy.h"
 
 namespace gg::sim {
@@ -12,7 +12,7 @@ namespace gg::sim {
 ClothModel build_cloth_model(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
                              double density, bool flat_rest) {
   ClothModel m;
-  const EdgeTopology topo = build_edge_topology(F);
+  const Connectivity topo = build_connectivity(F);
   const int ne = topo.num_edges();
   const int nv = static_cast<int>(V.rows());
   Eigen::VectorXd face_area(F.rows());

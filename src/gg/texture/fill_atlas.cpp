@@ -4,7 +4,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/geometry/uniform_laplacian.h"
-#include "gg/mesh/components.h"
+#include "gg/mesh/connectivity.h"
 
 namespace gg {
 
@@ -49,7 +49,7 @@ std::vector<cv::Vec3d> harmonic_vertex_colors(const TriMesh& mesh, const TexelGe
 
   // Free vertices of a component without any fixed vertex would make the system singular: give
   // them the mean colour and leave them out.
-  const Components cc = connected_components(mesh.F, nv);
+  const Components cc = build_connectivity(mesh.F, nv).edge_components;
   const Eigen::VectorXi& comp = cc.vertex_component;
   const int ncomp = cc.count;
   std::vector<char> has_fixed(ncomp, 0);

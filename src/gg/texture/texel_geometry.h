@@ -26,7 +26,4 @@ struct TexelGeometry {
 // triangles: the last face wins. Throws InvalidInputError when the mesh has no UVs or size < 1.
 TexelGeometry compute_texel_geometry(const TriMesh& mesh, int size);
 
-// Area-weighted unit vertex normals (#V by 3) of V, F.
-MatX3d vertex_normals(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F);
-
 }  // namespace gg

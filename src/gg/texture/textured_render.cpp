@@ -6,6 +6,7 @@
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
 #include "gg/geometry/align.h"
+#include "gg/geometry/vertex_normals.h"
 #include "gg/render/interpolate.h"
 #include "gg/render/rasterize.h"
 #include "gg/texture/texel_geometry.h"

@@ -9,6 +9,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/losses/loss_helpers.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/geometry/cotmatrix.h"
 
 namespace gg {
@@ -32,7 +33,7 @@ LaplacianLoss::LaplacianLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Re
     : WeightedLossTerm("lap", LossDomain::kPositions), V0_(V0), options_(options) {
   const Eigen::Index nv = V0.rows();
   loss_detail::check_faces(F, nv, "laplacian_loss");
-  const auto E = loss_detail::unique_edges(F);
+  const auto E = build_connectivity(F, int(nv)).E;
   double total = 0.0;
   for (Eigen::Index e = 0; e < E.rows(); ++e) total += (V0.row(E(e, 0)) - V0.row(E(e, 1))).norm();
   if (E.rows() == 0 || !(total > 0.0) || !std::isfinite(total)) {

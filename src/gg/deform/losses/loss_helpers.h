@@ -1,5 +1,4 @@
-// Small mesh helpers shared by the deformation losses (unique edges, vertex rings). Kept local to
-// the losses so they depend only on plain V/F inputs.
+// Input checks shared by the deformation losses (their edges come from gg::Connectivity).
 #pragma once
 
 #include <string>
@@ -10,9 +9,6 @@
 #include "gg/mesh/tri_mesh.h"
 
 namespace gg::loss_detail {
-
-// Unique undirected edges of F as #E by 2 (i < j), sorted lexicographically.
-Eigen::Matrix<int, Eigen::Dynamic, 2> unique_edges(const Eigen::Ref<const MatX3i>& F);
 
 // Throws InvalidInputError("<who>: ...") unless every index of F is in [0, num_vertices).
 void check_faces(const Eigen::Ref<const MatX3i>& F, Eigen::Index num_vertices,

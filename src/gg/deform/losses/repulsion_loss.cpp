@@ -6,6 +6,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/losses/loss_helpers.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/geometry/nearest_points.h"
 
 namespace gg {
@@ -18,7 +19,7 @@ RepulsionLoss::RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Re
   if (V0.rows() == 0) throw InvalidInputError("repulsion loss: empty template");
   loss_detail::check_faces(F, V0.rows(), "repulsion loss");
   if (radius_ <= 0.0) {
-    const auto E = loss_detail::unique_edges(F);
+    const auto E = build_connectivity(F, int(V0.rows())).E;
     double sum = 0.0;
     for (Eigen::Index e = 0; e < E.rows(); ++e) sum += (V0.row(E(e, 0)) - V0.row(E(e, 1))).norm();
     radius_ = E.rows() > 0 ? sum / double(E.rows()) : 0.0;

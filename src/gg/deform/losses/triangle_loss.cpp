@@ -9,6 +9,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/losses/loss_helpers.h"
+#include "gg/mesh/connectivity.h"
 
 namespace gg {
 
@@ -21,7 +22,7 @@ TriangleLoss::TriangleLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<
   if (!(options.tau >= 0.0)) {
     throw InvalidInputError(fmt::format("triangle_loss: tau must be >= 0, got {}", options.tau));
   }
-  const auto E = loss_detail::unique_edges(F);
+  const auto E = build_connectivity(F, int(V0.rows())).E;
   std::vector<Eigen::Index> keep_e;
   for (Eigen::Index e = 0; e < E.rows(); ++e) {
     const double l = (V0.row(E(e, 0)) - V0.row(E(e, 1))).norm();
