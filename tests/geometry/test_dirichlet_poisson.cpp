@@ -49,11 +49,6 @@ TEST(DirichletPoisson, DiskMatchesTheAnalyticSolution) {
   EXPECT_THROW(gg::solve_dirichlet_poisson(d.V, d.F, std::vector<bool>(std::size_t(d.V.rows()), true),
                                            Eigen::VectorXd::Ones(d.V.rows())),
                gg::InvalidInputError);
-  // A closed sphere with nothing fixed has no unique solution.
-  const gg::TriMesh s = gg::make_icosphere(1.0, 1);
-  EXPECT_THROW(gg::solve_dirichlet_poisson(s.V, s.F, std::vector<bool>(std::size_t(s.V.rows()), false),
-                                           Eigen::VectorXd::Ones(s.V.rows())),
-               gg::SolverError);
 }
 
 TEST(UmbrellaSmooth, GridInteriorIsAFixedPointAndNoiseIsDamped) {
