@@ -23,7 +23,7 @@ struct DeformCliOptions {
     cmd->add_option("--iterations", iterations, "Number of iterations (overrides the config)");
     cmd->add_option("--seed", seed, "Random seed (overrides the config)");
     cmd->add_option("--weight", weights,
-                    "Loss weight NAME=VALUE (cd, cdrev, lap, triag, jac, open, repel, 2d, sil, embed); "
+                    "Loss weight NAME=VALUE (cd, cdrev, lap, triag, jac, open, repel, 2d, sil, embed, conf); "
                     "repeatable");
   }
 

@@ -214,7 +214,7 @@ TEST(DeformRobustness, NanGradientRollsBackToTheBestIterateWithASmallerStep) {
   c.weights["embed"] = 1.0;
   std::vector<std::unique_ptr<gg::LossTerm>> extra;
   extra.push_back(std::make_unique<NanGradientTerm>(10, 2));
-  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, std::move(extra));
+  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, {}, std::move(extra));
   EXPECT_EQ(r.rollbacks, 2);
   EXPECT_EQ(r.iterations_run, 30);
   EXPECT_NE(r.stop_reason.find("completed"), std::string::npos) << r.stop_reason;
@@ -229,7 +229,7 @@ TEST(DeformRobustness, NanGradientRollsBackToTheBestIterateWithASmallerStep) {
   c2.max_rollbacks = 3;
   std::vector<std::unique_ptr<gg::LossTerm>> always;
   always.push_back(std::make_unique<NanGradientTerm>(0, 1000));
-  const gg::DeformResult r2 = gg::deform_to_guide(tube, barrel_target(), c2, {}, std::move(always));
+  const gg::DeformResult r2 = gg::deform_to_guide(tube, barrel_target(), c2, {}, {}, std::move(always));
   EXPECT_EQ(r2.rollbacks, 3);
   EXPECT_NE(r2.stop_reason.find("non-finite"), std::string::npos) << r2.stop_reason;
   EXPECT_TRUE(r2.history.empty());

@@ -15,6 +15,7 @@
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/losses/chamfer_loss.h"
 #include "gg/deform/losses/chamfer_term.h"
+#include "gg/deform/losses/conformal_loss.h"
 #include "gg/deform/losses/jacobian_identity_loss.h"
 #include "gg/deform/losses/laplacian_loss.h"
 #include "gg/deform/losses/opening_loss.h"
@@ -153,6 +154,7 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     objective.add(std::make_unique<SilhouetteTerm>(F, ropts, silhouette->camera, silhouette->mask));
   }
   objective.add(std::make_unique<JacobianIdentityLoss>(deformer.areas()));
+  objective.add(std::make_unique<ConformalLoss>(V0, F, deformer.areas()));
   return objective;
 }
 

@@ -13,7 +13,7 @@ namespace gg {
 
 const std::vector<std::string>& deform_weight_names() {
   static const std::vector<std::string> names = {"cd",   "cdrev", "lap", "triag", "jac",
-                                                 "open", "repel", "2d",  "sil", "embed"};
+                                                 "open", "repel", "2d",  "sil", "embed", "conf"};
   return names;
 }
 

@@ -22,10 +22,11 @@ struct DeformConfig {
   // Loss weights by name: cd (mesh -> guide Chamfer), cdrev (guide -> mesh Chamfer), lap
   // (Laplacian of the displacement), triag (edge lengths + small triangles), jac (||J - I||^2),
   // open (opening shape), repel (parts apart in the template kept apart), 2d (multi-view render
-  // L1), sil (image silhouette), embed (image embedding).
+  // L1), sil (image silhouette), embed (image embedding), conf (conformal distortion of the
+  // per-face Jacobians, see losses/conformal_loss.h).
   std::map<std::string, double> weights = {
       {"cd", 50.0}, {"cdrev", 50.0}, {"lap", 1.0},  {"triag", 1.0}, {"jac", 0.0},
-      {"open", 1.0}, {"repel", 10.0}, {"2d", 2.0},  {"sil", 0.0},  {"embed", 0.0}};
+      {"open", 1.0}, {"repel", 10.0}, {"2d", 2.0},  {"sil", 0.0},  {"embed", 0.0}, {"conf", 0.0}};
 
   // Schedule: the Chamfer weights stay constant until `cd_decay_start`, then decay linearly to
   // `cd_decay_final` times their value at the last iteration (the paper decays w_CD after 500).
