@@ -7,7 +7,8 @@ CMAKE_FLAGS ?=
 DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  clang libclang-rt-14-dev libcpp-httplib-dev chromium
+  clang libclang-rt-14-dev libcpp-httplib-dev chromium libcsv-dev slurm-wlm munge libcgal-dev libzip-dev \
+  zlib1g-dev
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
 # node/npm is on the PATH already.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)
@@ -25,6 +26,9 @@ deps:
 	fi
 	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
 	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install in tools/ failed; GLB validation tests will be skipped and the studio browser test will fail"; \
+	fi
+	@if [ ! -x web/node_modules/.bin/esbuild ] || [ ! -f web/node_modules/three/package.json ]; then \
+	  (cd web && npm ci --no-audit --no-fund --silent) || echo "warning: npm ci in web/ failed; report.html will have no 3D view"; \
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt:
