@@ -120,6 +120,8 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
+  cmd->add_option("--body", a->o.body,
+                  "After texturing, fit this body (default, FILE.npz or a body mesh) and drape the garment on it");
   cmd->add_option("--out", a->out, "Output directory")->required();
   cmd->add_option("--progress-json", a->progress_json,
                   "Append machine-readable progress to this file (one JSON object per line)");

@@ -1,5 +1,8 @@
 // Fitting recovers a body that was posed, reshaped, scaled, rotated and moved by known amounts.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -9,6 +12,7 @@
 #include "gg/body/girth.h"
 #include "gg/body/lbs.h"
 #include "gg/body/parametric_body.h"
+#include "gg/io/mesh_io.h"
 
 namespace gg::body {
 namespace {
@@ -115,6 +119,39 @@ TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   // The garment ends about the margin (6 mm) away from the body.
   EXPECT_NEAR(r.stages.back().after.median_distance, 0.006, 0.002);
   EXPECT_LT(r.stages.back().after.penetrating_fraction, 0.02);
+}
+
+TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {
+  const CoarseBody& body = coarse_body();
+  TriMesh m;
+  m.V = body.body().mesh.V * 100.0;  // centimetres, inferred by the unit rule
+  m.F = body.faces();
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("gg_fit_plain_" + std::to_string(::getpid()) + ".obj");
+  write_mesh(m, p);
+  const auto plain = load_body(p.string());
+  std::filesystem::remove(p);
+  ASSERT_EQ(plain->kind(), "mesh");
+  EXPECT_TRUE(plain->shape_names().empty());
+  const Eigen::Vector3d t_true(-0.02, 0.03, 0.01);
+  MatX3d W = 1.03 * body.body().mesh.V;
+  W.rowwise() += t_true.transpose();
+  const MatX3d N = normals(W, body.faces());
+  const double lo = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  const double hi = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  std::vector<int> keep;
+  for (int i = 0; i < W.rows(); ++i) {
+    if (W(i, 1) > lo && W(i, 1) < hi) keep.push_back(i);
+  }
+  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+  FitOptions o;
+  o.rigid_iterations = 10;
+  o.penetration_iterations = 3;
+  const FitResult r = fit_body(*plain, G, MatX3i(), o);
+  EXPECT_NEAR(r.scale, 1.03, 0.015);
+  EXPECT_LT((r.t - t_true).norm(), 0.015);
+  EXPECT_EQ(r.stages.size(), 3u);  // no pose/shape stage for a plain mesh
 }
 
 TEST(Fit, MeasureCountsVerticesInside) {

@@ -133,9 +133,10 @@ class Problem {
   const MatX3d& rest(const VectorXd& x) const {
     // The body's own vertices depend on shape and pose only; rigid unknowns reuse them.
     const VectorXd key = x.tail(x.size() - 7);
-    if (!(cache_key_.size() == key.size() && cache_key_ == key)) {
+    if (!cache_valid_ || cache_key_.size() != key.size() || cache_key_ != key) {
       cache_ = body_.vertices(x.segment(7, S_), pose(x));
       cache_key_ = key;
+      cache_valid_ = true;
     }
     return cache_;
   }
@@ -253,6 +254,7 @@ class Problem {
   VectorXd x0_, scale_, lo_, hi_;
   mutable MatX3d cache_;
   mutable VectorXd cache_key_;
+  mutable bool cache_valid_ = false;
 };
 
 }  // namespace

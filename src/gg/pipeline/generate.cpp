@@ -22,6 +22,7 @@
 #include "gg/io/gltf.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
+#include "gg/pipeline/body_drape.h"
 #include "gg/pipeline/report_html.h"
 #include "gg/io/obj.h"
 #include "gg/pipeline/template_library.h"
@@ -337,6 +338,11 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
     if (extra.contains("texture")) j["texture"] = extra["texture"];
     j["fit"] = fit_report;
+    if (!o.body.empty()) {
+      DrapeOptions d;
+      d.body = o.body;
+      j["body"] = fit_and_drape(garment, stage.path(), d);
+    }
     write_text_file(stage.path() / "report.json", j.dump(2) + "\n");
   }
   {

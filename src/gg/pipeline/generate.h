@@ -45,6 +45,8 @@ struct GenerateOptions {
   std::string painter_cmd;
   std::string prompt = "a garment";
   DeformConfig deform = default_generate_config();
+  // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
+  std::string body;
   std::filesystem::path out;
   // Called at the start of every stage and after every deformation iteration (optional).
   std::function<void(const GenerateProgress&)> on_progress;

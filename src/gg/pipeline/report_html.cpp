@@ -89,6 +89,14 @@ th{background:#f4f4f4}.row{display:flex;gap:1em;flex-wrap:wrap}.row figure{margi
                        e["silhouette_iou"].get<double>());
     h += "</table>\n";
   }
+  if (r.contains("body") && r["body"].contains("drape")) {
+    const auto& d = r["body"]["drape"]["final"];
+    h += "<h2>Draped on a body</h2><img src=\"renders/draped.png\" alt=\"draped garment on the body\">\n";
+    h += fmt::format("<p>{} frames: mean edge strain {:.2f}%, max {:.1f}%, {} garment vertices inside the body. "
+                     "Meshes: <a href=\"draped.obj\">draped.obj</a>, <a href=\"body.obj\">body.obj</a>.</p>\n",
+                     r["body"]["drape"]["frames"].get<int>(), 100 * d["mean_strain"].get<double>(),
+                     100 * d["max_strain"].get<double>(), d["penetrating"].get<int>());
+  }
   h += "<p>Full details: <a href=\"report.json\">report.json</a>. Meshes: <a href=\"garment.obj\">garment.obj</a>, "
        "<a href=\"garment.glb\">garment.glb</a>, <a href=\"guide.obj\">guide.obj</a>.</p>\n</body></html>\n";
   return h;

@@ -1,0 +1,26 @@
+// generate --body: after texturing, fit a body to the generated garment and drape the garment on
+// it with the cloth simulator; the draped garment, the body and a picture go into the outputs.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "gg/mesh/tri_mesh.h"
+
+namespace gg {
+
+struct DrapeOptions {
+  std::string body;          // "default", FILE.npz or a body mesh
+  int frames = 120;          // frames simulated at `fps`
+  double fps = 24.0;
+};
+
+// Writes dir/body.obj, dir/draped.obj (the garment's vertices, UVs and faces in its order, draped
+// positions, its frame and units) and dir/renders/draped.png; returns the report section
+// {"fit": ..., "drape": {frames, final stats}}.
+nlohmann::json fit_and_drape(const TriMesh& garment, const std::filesystem::path& dir,
+                             const DrapeOptions& options);
+
+}  // namespace gg
