@@ -122,6 +122,8 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
+  cmd->add_option("--body", a->o.body,
+                  "After texturing, fit this body (default, FILE.npz or a body mesh) and drape the garment on it");
   cmd->add_option("--template-units", a->o.template_units,
                   "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
   cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")

@@ -24,6 +24,7 @@
 #include "gg/io/obj.h"
 #include "gg/pipeline/deform_outputs.h"
 #include "gg/pipeline/garment_files.h"
+#include "gg/pipeline/body_drape.h"
 #include "gg/pipeline/report_json.h"
 #include "gg/pipeline/report_html.h"
 #include "gg/pipeline/template_library.h"
@@ -367,6 +368,12 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
       write_png(bgra, dir / "renders" / "overlay.png");
       assets.overlay = true;
     }
+  }
+  if (!o.body.empty()) {
+    DrapeOptions d;
+    d.body = o.body;
+    report["body"] = fit_and_drape(garment, dir, d);
+    written.insert(written.end(), {"draped.obj", "body.obj"});
   }
   written.insert(written.end(), {"mask.png", "guide.obj", "input.png", "loss.svg", "renders/", "report.json", "report.html"});
   report["files"] = written;

@@ -55,6 +55,8 @@ struct GenerateOptions {
   std::string painter_cmd;
   std::string prompt = "a garment";
   DeformConfig deform = default_generate_config();
+  // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
+  std::string body;
   // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale
   // unless the result's height or width is given (metres, > 0).
   std::string template_units;

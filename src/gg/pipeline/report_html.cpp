@@ -230,6 +230,14 @@ button{margin-right:.4em}</style></head><body>
                        e["silhouette_iou"].get<double>());
     h += "</table>\n";
   }
+  if (r.contains("body") && r["body"].contains("drape")) {
+    const auto& d = r["body"]["drape"]["final"];
+    h += "<h2>Draped on a body</h2><img src=\"renders/draped.png\" alt=\"draped garment on the body\">\n";
+    h += fmt::format("<p>{} frames: mean edge strain {:.2f}%, max {:.1f}%, {} garment vertices inside the body. "
+                     "Meshes: <a href=\"draped.obj\">draped.obj</a>, <a href=\"body.obj\">body.obj</a>.</p>\n",
+                     r["body"]["drape"]["frames"].get<int>(), 100 * d["mean_strain"].get<double>(),
+                     100 * d["max_strain"].get<double>(), d["penetrating"].get<int>());
+  }
   h += "<p>Full details: <a href=\"report.json\">report.json</a>. Files:";
   if (r.contains("files")) {
     for (const auto& f : r["files"]) {
