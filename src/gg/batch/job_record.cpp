@@ -89,6 +89,13 @@ bool result_is_complete(const fs::path& out) {
     if (!j.is_object() || !j.contains("fit") || !j["fit"].contains("silhouette_iou")) return false;
     std::vector<std::string> files = {"garment.glb", "report.html"};
     if (j.contains("texture")) files.insert(files.end(), {"garment.obj", "texture.png"});
+    // generate's publish step moves its manifest of written files in last (core/staging_dir.h):
+    // when there is one, every file it lists must be there too.
+    const fs::path manifest = out / ".garmentgen-manifest.json";
+    if (fs::is_regular_file(manifest, ec)) {
+      const json mj = json::parse(read_text_file(manifest));
+      for (const json& f : mj.at("files")) files.push_back(f.get<std::string>());
+    }
     for (const std::string& f : files) {
       if (!fs::is_regular_file(out / f, ec)) return false;
     }

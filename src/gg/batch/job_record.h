@@ -42,7 +42,8 @@ void write_job_record(const std::filesystem::path& out_root, const JobRecord& re
 
 // A generate result is complete when its report.json parses and carries the fit section (written
 // last, after every other output) and the files the report promises exist: garment.glb and
-// report.html always, garment.obj and texture.png when the report has a texture section.
+// report.html always, garment.obj and texture.png when the report has a texture section, and
+// every file listed in the folder's .garmentgen-manifest.json when it has one.
 // generate publishes its folder in one rename, so a killed run leaves either this or nothing.
 bool result_is_complete(const std::filesystem::path& out);
 
