@@ -26,6 +26,9 @@ deps:
 	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
 	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install in tools/ failed; GLB validation tests will be skipped and the studio browser test will fail"; \
 	fi
+	@if [ ! -f web/studio/node_modules/three/package.json ] || [ ! -x web/studio/node_modules/.bin/esbuild ]; then \
+	  (cd web/studio && npm install --no-audit --no-fund --silent) || echo "warning: npm install in web/studio/ failed; the studio page will not be built"; \
+	fi
 
 $(BUILD_DIR)/CMakeCache.txt:
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DGG_WERROR=$(GG_WERROR) $(CMAKE_FLAGS)

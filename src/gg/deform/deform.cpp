@@ -157,8 +157,8 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
 }
 
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
-                             const ImageFit& image, const IterationCallback& on_iteration,
-                             std::vector<std::unique_ptr<LossTerm>> extra_terms) {
+                             const ImageFit& image, std::vector<std::unique_ptr<LossTerm>> extra_terms,
+                             const IterationCallback& on_iteration) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;

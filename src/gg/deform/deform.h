@@ -72,8 +72,8 @@ using IterationCallback =
 // weights are looked up by name in config.weights (a name without a weight there is inactive).
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
                              const ImageFit& image = {},
-                             const IterationCallback& on_iteration = {},
-                             std::vector<std::unique_ptr<LossTerm>> extra_terms = {});
+                             std::vector<std::unique_ptr<LossTerm>> extra_terms = {},
+                             const IterationCallback& on_iteration = {});
 
 // The silhouette target of the `sil` term in the shared frame: the image's camera and its mask
 // (1 channel, values 0 or 1).

@@ -266,7 +266,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
                      .F = &F});
     };
   }
-  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit, on_iteration);
+  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit, {}, on_iteration);
 
   // 5. Export into the staging directory, then move it into place.
   nlohmann::json extra;

@@ -7,7 +7,6 @@
 #include <fmt/core.h>
 
 #include "gg/mesh/weld.h"
-#include "gg/sim/cloth.h"
 
 namespace gg::serve {
 using nlohmann::json;
@@ -24,22 +23,31 @@ void put(std::string& out, T v) {
 
 }  // namespace
 
+sim::ClothParams interactive_cloth_params(const ClothSessionOptions& options) {
+  sim::ClothParams p;
+  p.substeps = options.substeps;
+  p.self_collision = options.self_collision;
+  return p;
+}
+
+std::vector<int> top_vertices(const MatX3d& V, double fraction) {
+  std::vector<int> top;
+  const double ymax = V.col(1).maxCoeff(), ymin = V.col(1).minCoeff();
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    if (V(v, 1) >= ymax - fraction * (ymax - ymin)) top.push_back(int(v));
+  return top;
+}
+
 ClothSession::ClothSession(const TriMesh& garment, const TriMesh& body, const ClothSessionOptions& options)
     : options_(options), last_touch_(Clock::now()) {
   const WeldResult w = weld_positions(garment.V, garment.F, 1e-7);
   num_vertices_ = int(w.V.rows());
-  sim::ClothParams p;
-  p.substeps = options.substeps;
-  p.self_collision = options.self_collision;
-  solver_ = std::make_unique<sim::ClothSolver>(w.V, w.F, p);
+  solver_ = std::make_unique<sim::ClothSolver>(w.V, w.F, interactive_cloth_params(options));
   std::vector<int> pinned;
   if (body.F.rows() > 0) {
     solver_->set_body(body.V, body.F);
   } else {
-    const double top = w.V.col(1).maxCoeff(), bottom = w.V.col(1).minCoeff();
-    for (int v = 0; v < num_vertices_; ++v) {
-      if (w.V(v, 1) >= top - options.pin_top_fraction * (top - bottom)) pinned.push_back(v);
-    }
+    pinned = top_vertices(w.V, options.pin_top_fraction);
     solver_->set_pinned(pinned);
   }
 
@@ -137,6 +145,8 @@ void ClothSession::loop() {
   while (!stop_) {
     {
       std::lock_guard lock(mutex_);
+      // Nobody watches (the tab was closed): stop using the CPU; the session is dropped later.
+      if (std::chrono::duration<double>(Clock::now() - last_touch_).count() > options_.idle_timeout_s) break;
       if (grab_changed_) {
         grab_changed_ = false;
         if (grab_vertex_ >= 0) {

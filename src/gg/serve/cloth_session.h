@@ -21,9 +21,7 @@
 #include "gg/core/errors.h"
 #include "gg/mesh/tri_mesh.h"
 
-namespace gg::sim {
-class ClothSolver;
-}
+#include "gg/sim/cloth.h"
 
 namespace gg::serve {
 
@@ -32,7 +30,14 @@ struct ClothSessionOptions {
   int substeps = 4;              // solver substeps per frame (interactive: fewer than a drape)
   bool self_collision = false;   // off for interactivity
   double pin_top_fraction = 0.03;  // without a body: pin vertices this close (of the height) to the top
+  double idle_timeout_s = 30.0;    // the simulation stops after this long without a request
 };
+
+// The solver parameters of an interactive session (the simulator's defaults, fewer substeps).
+sim::ClothParams interactive_cloth_params(const ClothSessionOptions& options);
+
+// Without a body: the vertices within `fraction` of the height from the top (#V by 3, Y up).
+std::vector<int> top_vertices(const MatX3d& V, double fraction);
 
 // One running simulation. Frames are encoded as: uint32 frame number, uint32 vertex count,
 // float32 milliseconds the step took, uint32 vertices that moved > 0.3 mm, then 3 float32 per

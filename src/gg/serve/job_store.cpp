@@ -414,7 +414,8 @@ void JobStore::run(const std::string& id) {
   {
     std::lock_guard lock(mutex_);
     Job& j = jobs_.at(id);
-    if (cancelled) {
+    // A DELETE that arrived after the child ended still waits for the job to go.
+    if (cancelled || j.cancelled) {
       jobs_.erase(id);
     } else if (stopping) {
       j.status = "queued";  // picked up again by the next server
