@@ -8,11 +8,13 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "format_option.h"
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/io/image_io.h"
 #include "gg/pipeline/example_image.h"
+#include "gg/pipeline/garment_files.h"
 #include "gg/pipeline/generate.h"
 #include "gg/render/pictures.h"
 
@@ -87,7 +89,7 @@ class ProgressWriter {
 void register_generate(CLI::App& app) {
   struct Args {
     GenerateOptions o;
-    std::string image, mask, guide, out, progress_json, preview;
+    std::string image, mask, guide, out, progress_json, preview, formats = "obj,glb";
     DeformCliOptions deform;
   };
   auto a = std::make_shared<Args>();
@@ -120,6 +122,15 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
+  cmd->add_option("--template-units", a->o.template_units,
+                  "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
+  cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--garment-width", a->o.garment_width_m, "Width of the result in metres (overrides the template's size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
+      ->capture_default_str()
+      ->check(mesh_formats_validator());
   cmd->add_option("--out", a->out, "Output directory")->required();
   cmd->add_option("--progress-json", a->progress_json,
                   "Append machine-readable progress to this file (one JSON object per line)");
@@ -132,6 +143,7 @@ void register_generate(CLI::App& app) {
     o.mask = a->mask;
     o.guide = a->guide;
     o.out = a->out;
+    o.formats = parse_mesh_formats(a->formats);
     o.deform = a->deform.resolve(GenerateOptions::default_generate_config());
     std::shared_ptr<ProgressWriter> progress;
     if (!a->progress_json.empty() || !a->preview.empty()) {

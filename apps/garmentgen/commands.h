@@ -15,6 +15,11 @@ void register_generate(CLI::App& app);
 void register_inflate(CLI::App& app);
 void register_texture(CLI::App& app);
 void register_paint(CLI::App& app);
+void register_body(CLI::App& app);
+void register_fit(CLI::App& app);
 void register_serve(CLI::App& app);
+void register_simulate(CLI::App& app);
+void register_resize(CLI::App& app);
+void register_batch(CLI::App& app);
 
 }  // namespace gg::cli
