@@ -27,6 +27,9 @@ deps:
 	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
 	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install in tools/ failed; GLB validation tests will be skipped and the studio browser test will fail"; \
 	fi
+	@if [ ! -f web/studio/node_modules/three/package.json ] || [ ! -x web/studio/node_modules/.bin/esbuild ]; then \
+	  (cd web/studio && npm install --no-audit --no-fund --silent) || echo "warning: npm install in web/studio/ failed; the studio page will not be built"; \
+	fi
 	@if [ ! -x web/node_modules/.bin/esbuild ] || [ ! -f web/node_modules/three/package.json ]; then \
 	  (cd web && npm ci --no-audit --no-fund --silent) || echo "warning: npm ci in web/ failed; report.html will have no 3D view"; \
 	fi
