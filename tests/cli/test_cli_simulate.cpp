@@ -190,7 +190,9 @@ TEST(CliSimulate, UntilStaticStopsAndPinGroupsHold) {
   const gg::TriMesh draped = gg::read_obj(d / "out/draped.obj");
   const double top = skirt.V.col(1).maxCoeff();
   for (int i = 0; i < skirt.V.rows(); ++i) {
-    if (skirt.V(i, 1) == top) EXPECT_EQ((draped.V.row(i) - skirt.V.row(i)).norm(), 0.0);
+    if (skirt.V(i, 1) == top) {
+      EXPECT_EQ((draped.V.row(i) - skirt.V.row(i)).norm(), 0.0);
+    }
   }
 }
 

@@ -55,15 +55,6 @@ SimulateSummary run_simulate(const SimulateOptions& o) {
   summary.body_unit = std::string(unit_name(body_unit));
   summary.unit = std::string(unit_name(unit.unit));
   summary.unit_inferred = unit.inferred;
-  if (unit.inferred) {
-    info("simulate: {} read as {} (inferred from its size, {:.3g} file units; --units to override); "
-         "the body is read as {}",
-         o.garment.filename().string(), summary.unit, longest, summary.body_unit);
-  }
-  if (!unit.plausible) {
-    warn("simulate: {}: no unit makes its size plausible for a garment; metres assumed",
-         o.garment.string());
-  }
   // Simulate on welded positions (UV seams must not split the cloth); scatter back at the end.
   const WeldResult wg = weld_positions(garment.V, garment.F);
   const WeldResult wb = weld_positions(body.V, body.F);
@@ -75,8 +66,21 @@ SimulateSummary run_simulate(const SimulateOptions& o) {
       std::sort(pins.begin(), pins.end());
       pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
     } else {
-      pins = pin_group(wg.V, wg.F, o.pin);
+      try {
+        pins = pin_group(wg.V, wg.F, o.pin);
+      } catch (const InvalidInputError& e) {
+        throw InvalidInputError(o.garment.string() + ": " + e.what());
+      }
     }
+  }
+  if (unit.inferred) {
+    info("simulate: {} read as {} (inferred from its size, {:.3g} file units; --units to override); "
+         "the body is read as {}",
+         o.garment.filename().string(), summary.unit, longest, summary.body_unit);
+  }
+  if (!unit.plausible) {
+    warn("simulate: {}: no unit makes its size plausible for a garment; metres assumed",
+         o.garment.string());
   }
   // Stage before the long run so that an unusable output directory fails at once.
   StagingDir stage(o.out);
