@@ -24,7 +24,16 @@ gg_test_module(eval)
 gg_test_module(guide)
 gg_test_module(texture gg_eval)
 gg_test_module(pipeline)
+find_package(ZLIB REQUIRED)
+gg_test_module(body ZLIB::ZLIB)
 gg_test_module(sim)
+gg_test_module(batch)
+# The batch tests also run the real binary (local batches, kill and resume) and, with label slurm,
+# a real single-node Slurm started by tests/batch/slurm_test.sh.
+target_compile_definitions(gg_test_batch PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+add_dependencies(gg_test_batch garmentgen)
+add_test(NAME batch.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch/slurm_test.sh $<TARGET_FILE:garmentgen>)
+set_tests_properties(batch.slurm PROPERTIES LABELS "slurm;batch" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_srcs)
   add_executable(gg_test_cli ${cli_srcs})
@@ -35,3 +44,14 @@ if(cli_srcs)
   add_dependencies(gg_test_cli garmentgen)
   gtest_discover_tests(gg_test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
+gg_test_module(serve)
+if(TARGET gg_test_serve)
+  target_compile_definitions(gg_test_serve PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+  add_dependencies(gg_test_serve garmentgen)
+endif()
+# The studio page in a real browser (Playwright + Debian chromium, see tests/serve/studio_browser.mjs).
+# It fails, never skips, when node, chromium or playwright-core are missing.
+add_test(NAME studio_browser
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
+          ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
+set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 150)

@@ -120,10 +120,23 @@ TEST(Cli, DeformWritesOutputsInTemplateLayout) {
   // A built-in template by name.
   const CliResult named = run_cli("deform --quiet --template tshirt --guide " + (d / "guide.obj").string() +
                                   " --iterations 3 --config " + (d / "config.json").string() +
-                                  " --out " + (d / "named").string());
+                                  " --format glb,usda,ply --out " + (d / "named").string());
   ASSERT_EQ(named.code, 0) << named.out;
   const auto named_report = nlohmann::json::parse(std::ifstream(d / "named" / "report.json"));
   EXPECT_EQ(named_report["input"]["boundary_loops"]["count"].get<int>(), 4);
+  // --format chooses the mesh files; the report says the units and names its inputs both ways.
+  for (const char* f : {"garment.glb", "garment.usda", "garment.ply"}) EXPECT_TRUE(fs::exists(d / "named" / f)) << f;
+  EXPECT_FALSE(fs::exists(d / "named" / "garment.obj"));
+  EXPECT_EQ(named_report["units"], "guide");
+  EXPECT_EQ(named_report["template"], "tshirt");
+  EXPECT_TRUE(fs::path(named_report["guide_file_absolute"].get<std::string>()).is_absolute());
+  EXPECT_EQ(report["template_file"], (d / "tube.obj").string());
+  EXPECT_TRUE(report.contains("version"));
+  const CliResult bad_format = run_cli("deform --template tshirt --guide " + (d / "guide.obj").string() +
+                                       " --format obj,stl --out " + (d / "out3").string());
+  EXPECT_EQ(bad_format.code, 2) << bad_format.out;
+  EXPECT_NE(bad_format.out.find("stl"), std::string::npos) << bad_format.out;
+  EXPECT_FALSE(fs::exists(d / "out3"));
 
   const CliResult bad = run_cli("deform --template " + (d / "tube.obj").string() + " --guide " +
                                 (d / "guide.obj").string() + " --out " + (d / "out2").string() +
