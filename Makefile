@@ -6,7 +6,7 @@ GG_WERROR ?= OFF
 CMAKE_FLAGS ?=
 DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
-  libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
+  libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libjpeg62-turbo-dev \
   clang libclang-rt-14-dev
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
 # node/npm is on the PATH already.
@@ -24,7 +24,7 @@ deps:
 	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
 	fi
 	@if [ ! -x tools/node_modules/.bin/gltf-validator ] && [ ! -f tools/node_modules/gltf-validator/package.json ]; then \
-	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install of gltf-validator failed; GLB validation tests will be skipped"; \
+	  (cd tools && npm install --no-audit --no-fund --silent) || { echo "error: npm install of gltf-validator (tools/package.json) failed; the GLB validation tests need it" >&2; exit 1; }; \
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt:
@@ -44,7 +44,7 @@ bench: build
 
 fuzz:
 	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DGG_BUILD_FUZZ=ON -DGG_BUILD_TESTS=OFF -DGG_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_obj fuzz_ply
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_obj fuzz_ply fuzz_gltf
 	bash fuzz/run.sh build-fuzz/bin 60
 
 format:

@@ -1,4 +1,4 @@
-# libFuzzer targets for the untrusted-input mesh readers (configure with -DGG_BUILD_FUZZ=ON and
+# libFuzzer targets for the untrusted-input mesh readers (OBJ, PLY, glTF/GLB) (configure with -DGG_BUILD_FUZZ=ON and
 # clang++). Each target compiles the reader and the few library sources it needs itself, all with
 # ASan/UBSan and coverage instrumentation. fmt is used header-only here: clang 14 and GCC mangle
 # some of libfmt's exported templates differently, so a GCC-built libfmt.so cannot be linked.
@@ -25,3 +25,7 @@ endfunction()
 
 gg_fuzz_target(fuzz_obj obj.cpp tinyobjloader::tinyobjloader_double)
 gg_fuzz_target(fuzz_ply ply.cpp)
+gg_fuzz_target(fuzz_gltf gltf.cpp TinyGLTF::TinyGLTF ${OpenCV_LIBS} PNG::PNG JPEG::JPEG)
+target_sources(fuzz_gltf PRIVATE ${PROJECT_SOURCE_DIR}/src/gg/io/image_io.cpp
+  ${PROJECT_SOURCE_DIR}/src/gg/io/image_decode.cpp)
+target_include_directories(fuzz_gltf SYSTEM PRIVATE ${STB_INCLUDE_DIR})

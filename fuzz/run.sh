@@ -12,7 +12,7 @@ bin_dir=$(cd "$1" && pwd) || exit 2
 seconds=$2
 root=$(cd "$(dirname "$0")/.." && pwd)
 status=0
-for reader in obj ply; do
+for reader in ${GG_FUZZ_READERS:-obj ply gltf}; do
   fuzzer="$bin_dir/fuzz_$reader"
   if [ ! -x "$fuzzer" ]; then
     echo "missing $fuzzer" >&2

@@ -4,7 +4,10 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "validators.h"
+#include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/staging_dir.h"
 #include "gg/deform/deform.h"
 #include "gg/eval/deform_report.h"
 #include "gg/io/mesh_io.h"
@@ -24,15 +27,21 @@ void register_deform(CLI::App& app) {
                   "Template mesh (.obj/.ply/.gltf/.glb) or a built-in name (tshirt, tank-top, dress, skirt, trousers)")
       ->required();
   cmd->add_option("--guide", a->guide, "Guide mesh, watertight and coarse")->required();
-  cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--out", a->out, "Output directory")->required()->check(non_empty());
   a->deform.add_to(cmd);
   cmd->callback([a] {
     const DeformConfig config = a->deform.resolve(DeformConfig{});
+    StagingDir stage(a->out);  // before any work: a foreign --out or a concurrent run is refused
     const TriMesh templ = load_template(a->templ);
     const TriMesh guide = read_mesh(a->guide);
-    const DeformResult r = deform_to_guide(templ, guide, config);
-    write_deform_outputs(a->out, templ, guide, r, config,
-                         {{"template_file", a->templ}, {"guide_file", a->guide}});
+    check_has_shape(templ, a->templ);
+    check_has_shape(guide, a->guide);
+    const DeformResult r = with_source(a->templ, [&] { return deform_to_guide(templ, guide, config); });
+    stage.run([&] {
+      write_deform_outputs(stage.path(), templ, guide, r, config,
+                           {{"template_file", a->templ}, {"guide_file", a->guide}});
+      stage.publish();
+    });
     info("deform: {}; results in {}", r.stop_reason, a->out);
   });
 }

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "deform_options.h"
+#include "validators.h"
 #include "gg/core/log.h"
 #include "gg/io/image_io.h"
 #include "gg/pipeline/example_image.h"
@@ -31,16 +32,23 @@ void register_generate(CLI::App& app) {
                   "(run without a shell)")
       ->excludes(g);
   cmd->add_option("--guide-timeout", a->o.guide_timeout_s, "Seconds before --guide-cmd is killed")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--guide-thickness", a->o.guide_thickness,
-                  "Inflated guide depth/width (default: the template's)");
-  cmd->add_option("--texture-size", a->o.texture_size, "Texture atlas size in pixels (0: no texture)")
-      ->capture_default_str();
+                  "Inflated guide depth/width (default: the template's)")
+      ->check(positive_finite());
+  cmd->add_option("--texture-size", a->o.texture_size,
+                  "Texture atlas size in pixels, 16..8192 (0: no texture; default 1024 when the "
+                  "template has UVs)")
+      ->check(texture_size(true));
   cmd->add_option("--back-image", a->o.back_image, "Photo of the garment's back, framed like the front");
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
+  cmd->add_option("--painter-timeout", a->o.painter_timeout_s, "Seconds before one --painter-cmd run is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
-  cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--out", a->out, "Output directory")->required()->check(non_empty());
   a->deform.add_to(cmd);
   cmd->callback([a] {
     GenerateOptions o = a->o;

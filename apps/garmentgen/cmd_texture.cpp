@@ -10,9 +10,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.h"
+#include "validators.h"
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/staging_dir.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/io/obj.h"
@@ -40,15 +42,98 @@ void make_dir(const std::filesystem::path& dir) {
   if (ec) throw IoError(fmt::format("{}: cannot create directory: {}", dir.string(), ec.message()));
 }
 
+struct TextureArgs {
+  std::string mesh, image, mask, back, painter_cmd, out, prompt = "a garment";
+  int size = 1024, padding = 16, max_views = 6, views = 8;
+  double painter_timeout_s = 600.0;
+  bool no_view_selection = false, no_mirror = false;
+};
+
+// The texture stage, every output written into the staging folder, then published.
+void texture_into(const TextureArgs& a, StagingDir& stage) {
+  const TriMesh mesh = read_mesh(a.mesh);
+  check_has_shape(mesh, a.mesh);
+  if (!mesh.has_uvs()) throw InvalidInputError(fmt::format("{}: the mesh has no UVs", a.mesh));
+  const cv::Mat rgba = read_image_rgba(a.image);
+  cv::Mat image;
+  cv::cvtColor(rgba, image, cv::COLOR_BGRA2BGR);
+  cv::Mat mask;
+  if (!a.mask.empty()) {
+    mask = read_mask(a.mask, image.size());
+  } else {
+    std::vector<cv::Mat> ch;
+    cv::split(rgba, ch);
+    if (cv::countNonZero(ch[3] < 255) > 0) {
+      mask = ch[3] > 127;
+    } else {
+      cv::Mat gray_min;
+      cv::min(ch[0], ch[1], gray_min);
+      cv::min(gray_min, ch[2], gray_min);
+      mask = gray_min < 250;
+    }
+  }
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.area() == 0) throw InvalidInputError(fmt::format("{}: the garment mask is empty", a.image));
+  // No pixel_from_xy: fit the mesh's XY bounding box into the mask's bounding box (uniform
+  // scale: the smaller of the two ratios, centres matched).
+  const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const double s = std::min(box.width / std::max(hi.x() - lo.x(), 1e-12),
+                            box.height / std::max(hi.y() - lo.y(), 1e-12));
+  const double bx = box.x + 0.5 * box.width, by = box.y + 0.5 * box.height;
+  const double mx = 0.5 * (lo.x() + hi.x()), my = 0.5 * (lo.y() + hi.y());
+  const PixelFromXy A = make_pixel_from_xy(s, bx - s * mx, by + s * my);
+
+  const std::filesystem::path dir = stage.path();
+  make_dir(dir / "renders");
+  TextureInputs in;
+  in.prompt = a.prompt;
+  if (!a.back.empty()) {
+    in.back_image = read_image(a.back);
+    if (in.back_image.size() != image.size())
+      cv::resize(in.back_image, in.back_image, image.size(), 0, 0, cv::INTER_AREA);
+  }
+  std::unique_ptr<Painter> painter;
+  if (!a.painter_cmd.empty()) {
+    painter = std::make_unique<CommandPainter>(a.painter_cmd, dir / "painter", a.painter_timeout_s);
+    in.painter = painter.get();
+  }
+  TextureOptions o;
+  o.size = a.size;
+  o.padding = a.padding;
+  o.max_views = a.max_views;
+  o.view_selection = !a.no_view_selection;
+  o.mirrored_back = !a.no_mirror;
+  const TextureResult r = estimate_texture(mesh, image, mask, A, in, o);
+
+  write_png(r.texture, dir / "texture.png");
+  ObjWriteOptions oo;
+  oo.texture_path = dir / "texture.png";
+  write_obj(mesh, dir / "garment.obj", oo);
+  MeshWriteOptions mo;
+  mo.texture = r.texture;
+  write_mesh(mesh, dir / "garment.glb", mo);
+  nlohmann::json report = r.report;
+  report["mesh"] = a.mesh;
+  report["image"] = a.image;
+  report["pixel_from_xy"] = {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
+  write_text_file(dir / "report.json", report.dump(2) + "\n");
+  const std::vector<cv::Mat> pics = render_textured_turntable(mesh, r.texture, a.views);
+  std::vector<std::string> labels;
+  for (int i = 0; i < a.views; ++i) {
+    write_png(pics[i], dir / "renders" / fmt::format("view_{:02d}.png", i));
+    labels.push_back(fmt::format("azimuth {:.0f}", 360.0 * i / a.views));
+  }
+  write_png(make_contact_sheet(pics, labels), dir / "renders" / "contact_sheet.png");
+  stage.publish();
+  info("texture: {}x{} atlas, {:.1f}% painted by views, {:.1f}% filled, written to {}", a.size,
+       a.size, 100.0 * r.report["painted_fraction"].get<double>(),
+       100.0 * r.report["harmonic_fill_fraction"].get<double>(), a.out);
+}
+
 }  // namespace
 
 void register_texture(CLI::App& app) {
-  struct Args {
-    std::string mesh, image, mask, back, painter_cmd, out, prompt = "a garment";
-    int size = 1024, padding = 16, max_views = 6, views = 8;
-    bool no_view_selection = false, no_mirror = false;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<TextureArgs>();
   auto* cmd = app.add_subcommand(
       "texture",
       "Texture a mesh (with UVs, front facing +Z) from an image: back-projection, view selection, "
@@ -63,8 +148,11 @@ void register_texture(CLI::App& app) {
   cmd->add_option("--painter-cmd", a->painter_cmd,
                   "External painter: \"PROG ARGS {render} {mask} {depth} {out} {prompt}\" (run "
                   "without a shell); default: the classical painter");
+  cmd->add_option("--painter-timeout", a->painter_timeout_s, "Seconds before one --painter-cmd run is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--prompt", a->prompt, "Prompt passed to the painter");
-  cmd->add_option("--texture-size", a->size, "Atlas width and height")->check(CLI::Range(16, 8192));
+  cmd->add_option("--texture-size", a->size, "Atlas width and height, 16..8192")->check(texture_size(false));
   cmd->add_option("--padding", a->padding, "Gutter padding in texels")->check(CLI::Range(0, 256));
   cmd->add_option("--max-views", a->max_views, "Painted views at most")->check(CLI::Range(0, 24));
   cmd->add_flag("--no-view-selection", a->no_view_selection, "Only the front (and back) images");
@@ -72,83 +160,22 @@ void register_texture(CLI::App& app) {
   cmd->add_option("--views", a->views, "Turntable renders")->check(CLI::Range(1, 72));
   cmd->add_option("--out", a->out,
                   "Output directory: texture.png, garment.obj/.mtl, garment.glb, report.json, renders/")
-      ->required();
+      ->required()
+      ->check(non_empty());
   cmd->callback([a] {
-    const TriMesh mesh = read_mesh(a->mesh);
-    if (!mesh.has_uvs()) throw InvalidInputError(fmt::format("{}: the mesh has no UVs", a->mesh));
-    const cv::Mat rgba = read_image_rgba(a->image);
-    cv::Mat image;
-    cv::cvtColor(rgba, image, cv::COLOR_BGRA2BGR);
-    cv::Mat mask;
-    if (!a->mask.empty()) {
-      mask = read_mask(a->mask, image.size());
-    } else {
-      std::vector<cv::Mat> ch;
-      cv::split(rgba, ch);
-      if (cv::countNonZero(ch[3] < 255) > 0) {
-        mask = ch[3] > 127;
-      } else {
-        cv::Mat gray_min;
-        cv::min(ch[0], ch[1], gray_min);
-        cv::min(gray_min, ch[2], gray_min);
-        mask = gray_min < 250;
+    if (!a->painter_cmd.empty()) {
+      try {  // an unknown placeholder is a usage error, found before any work
+        CommandPainter(a->painter_cmd, {}, a->painter_timeout_s);
+      } catch (const InvalidInputError& e) {
+        throw UsageError(std::string("--painter-cmd: ") + e.what());
       }
     }
-    const cv::Rect box = cv::boundingRect(mask);
-    if (box.area() == 0) throw InvalidInputError(fmt::format("{}: the garment mask is empty", a->image));
-    // No pixel_from_xy: fit the mesh's XY bounding box into the mask's bounding box (uniform
-    // scale: the smaller of the two ratios, centres matched).
-    const Eigen::Vector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-    const double s = std::min(box.width / std::max(hi.x() - lo.x(), 1e-12),
-                              box.height / std::max(hi.y() - lo.y(), 1e-12));
-    const double bx = box.x + 0.5 * box.width, by = box.y + 0.5 * box.height;
-    const double mx = 0.5 * (lo.x() + hi.x()), my = 0.5 * (lo.y() + hi.y());
-    const PixelFromXy A = make_pixel_from_xy(s, bx - s * mx, by + s * my);
-
-    const std::filesystem::path dir(a->out);
-    make_dir(dir / "renders");
-    TextureInputs in;
-    in.prompt = a->prompt;
-    if (!a->back.empty()) {
-      in.back_image = read_image(a->back);
-      if (in.back_image.size() != image.size())
-        cv::resize(in.back_image, in.back_image, image.size(), 0, 0, cv::INTER_AREA);
+    for (const std::string& f : {a->mesh, a->image, a->mask, a->back}) {
+      std::error_code ec;
+      if (!f.empty() && !std::filesystem::exists(f, ec)) throw IoError(f + ": no such file");
     }
-    std::unique_ptr<Painter> painter;
-    if (!a->painter_cmd.empty()) {
-      painter = std::make_unique<CommandPainter>(a->painter_cmd, dir / "painter");
-      in.painter = painter.get();
-    }
-    TextureOptions o;
-    o.size = a->size;
-    o.padding = a->padding;
-    o.max_views = a->max_views;
-    o.view_selection = !a->no_view_selection;
-    o.mirrored_back = !a->no_mirror;
-    const TextureResult r = estimate_texture(mesh, image, mask, A, in, o);
-
-    write_png(r.texture, dir / "texture.png");
-    ObjWriteOptions oo;
-    oo.texture_path = dir / "texture.png";
-    write_obj(mesh, dir / "garment.obj", oo);
-    MeshWriteOptions mo;
-    mo.texture = r.texture;
-    write_mesh(mesh, dir / "garment.glb", mo);
-    nlohmann::json report = r.report;
-    report["mesh"] = a->mesh;
-    report["image"] = a->image;
-    report["pixel_from_xy"] = {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
-    write_text_file(dir / "report.json", report.dump(2) + "\n");
-    const std::vector<cv::Mat> pics = render_textured_turntable(mesh, r.texture, a->views);
-    std::vector<std::string> labels;
-    for (int i = 0; i < a->views; ++i) {
-      write_png(pics[i], dir / "renders" / fmt::format("view_{:02d}.png", i));
-      labels.push_back(fmt::format("azimuth {:.0f}", 360.0 * i / a->views));
-    }
-    write_png(make_contact_sheet(pics, labels), dir / "renders" / "contact_sheet.png");
-    info("texture: {}x{} atlas, {:.1f}% painted by views, {:.1f}% filled, written to {}", a->size,
-         a->size, 100.0 * r.report["painted_fraction"].get<double>(),
-         100.0 * r.report["harmonic_fill_fraction"].get<double>(), a->out);
+    StagingDir stage(a->out);  // before any work: a foreign --out or a concurrent run is refused
+    stage.run([&] { texture_into(*a, stage); });
   });
 }
 

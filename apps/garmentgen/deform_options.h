@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gg/deform/deform_config.h"
+#include "validators.h"
 
 namespace gg::cli {
 
@@ -20,11 +21,25 @@ struct DeformCliOptions {
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--config", config, "JSON deformation config (iterations, learning_rate, weights, ...)");
-    cmd->add_option("--iterations", iterations, "Number of iterations (overrides the config)");
-    cmd->add_option("--seed", seed, "Random seed (overrides the config)");
+    cmd->add_option("--iterations", iterations, "Number of iterations (overrides the config)")
+        ->check(non_negative_integer());
+    cmd->add_option("--seed", seed, "Random seed >= 0 (overrides the config)")->check(non_negative_integer());
     cmd->add_option("--weight", weights,
                     "Loss weight NAME=VALUE (cd, cdrev, lap, triag, jac, open, repel, 2d, sil, embed); "
-                    "repeatable");
+                    "repeatable")
+        ->check(CLI::Validator(
+            [](std::string& text) -> std::string {
+              DeformConfig probe;
+              try {
+                set_weight(probe, text);
+              } catch (const std::exception& e) {
+                std::string m = e.what();  // CLI11 puts "--weight: " in front already
+                if (m.rfind("--weight", 0) == 0) m.erase(0, m.find_first_not_of(": ", 8));
+                return m;
+              }
+              return {};
+            },
+            "NAME=VALUE"));
   }
 
   // `base` with the config file's keys, then the single overrides, applied.

@@ -1,6 +1,7 @@
 // garmentgen: template mesh + one image -> simulation-ready textured 3D garment.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -31,6 +32,15 @@ int main(int argc, char** argv) {
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
 
+  // Every failure is exactly one line on stderr: "garmentgen: error: <file or option>: <problem>".
+  auto fail = [](int code, std::string message) {
+    for (char& c : message) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    std::fprintf(stderr, "garmentgen: error: %s\n", message.c_str());
+    return code;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -40,17 +50,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return gg::kExitUsage;
+    return fail(gg::kExitUsage, e.what());
+  } catch (const gg::UsageError& e) {
+    return fail(gg::kExitUsage, e.what());
   } catch (const gg::InvalidInputError& e) {
-    std::fprintf(stderr, "garmentgen: error: %s\n", e.what());
-    return gg::kExitBadInput;
+    return fail(gg::kExitBadInput, e.what());
   } catch (const gg::IoError& e) {
-    std::fprintf(stderr, "garmentgen: error: %s\n", e.what());
-    return gg::kExitBadInput;
+    return fail(gg::kExitBadInput, e.what());
+  } catch (const gg::TopologyError& e) {
+    return fail(gg::kExitBadInput, e.what());
+  } catch (const gg::SolverError& e) {
+    return fail(gg::kExitBadInput, e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "garmentgen: internal error: %s\n", e.what());
-    return gg::kExitInternal;
+    return fail(gg::kExitInternal, std::string("internal error: ") + e.what());
   }
   return gg::kExitOk;
 }

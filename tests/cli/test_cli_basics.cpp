@@ -128,7 +128,7 @@ TEST(Cli, DeformWritesOutputsInTemplateLayout) {
   const CliResult bad = run_cli("deform --template " + (d / "tube.obj").string() + " --guide " +
                                 (d / "guide.obj").string() + " --out " + (d / "out2").string() +
                                 " --weight nope=1");
-  EXPECT_EQ(bad.code, 3) << bad.out;
+  EXPECT_EQ(bad.code, 2) << bad.out;  // a usage error, found while parsing
   EXPECT_NE(bad.out.find("nope"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "out2"));
   fs::remove_all(d);

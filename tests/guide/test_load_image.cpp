@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include <chrono>
 #include <cstdint>
@@ -10,7 +14,10 @@
 
 #include "gg/core/errors.h"
 #include "gg/guide/load_image.h"
+#include "gg/io/image_io.h"
 #include "io/io_test_util.h"
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -195,3 +202,54 @@ TEST(LoadImage, HugeJpegHeaderIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A textured picture, so that a truncated file really misses image data.
+cv::Mat noisy_picture() {
+  cv::Mat img(120, 160, CV_8UC3);
+  cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
+  return img;
+}
+
+}  // namespace
+
+// OpenCV decodes truncated files into images with a gray or black remainder (and libjpeg/libpng
+// print warnings of their own); they are refused, with nothing printed.
+TEST(LoadImage, TruncatedOrCorruptJpegAndPngAreRefused) {
+  TempDir dir;
+  for (const std::string ext : {".jpg", ".png"}) {
+    std::vector<unsigned char> bytes;
+    ASSERT_TRUE(cv::imencode(ext, noisy_picture(), bytes));
+    const std::string full(bytes.begin(), bytes.end());
+    write_bytes(dir / ("ok" + ext), full);
+    EXPECT_EQ(load_garment_image(dir / ("ok" + ext)).bgr.cols, 160);
+    EXPECT_EQ(gg::read_image(dir / ("ok" + ext)).cols, 160);
+    write_bytes(dir / ("half" + ext), full.substr(0, full.size() / 2));
+    std::string flipped = full;
+    for (std::size_t i = full.size() / 2; i < full.size() / 2 + 64; ++i) flipped[i] = char(flipped[i] ^ 0x5a);
+    write_bytes(dir / ("flip" + ext), flipped);
+    const std::string kind = ext == ".jpg" ? "corrupt JPEG" : "corrupt PNG";
+    for (const std::string name : {"half", "flip"}) {
+      const fs::path p = dir / (name + ext);
+      testing::internal::CaptureStderr();
+      const std::string m = expect_throw<gg::InvalidInputError>([&] { load_garment_image(p); });
+      const std::string m2 = expect_throw<gg::InvalidInputError>([&] { gg::read_image(p); });
+      const std::string printed = testing::internal::GetCapturedStderr();
+      EXPECT_NE(m.find(p.string() + ": " + kind), std::string::npos) << m;
+      EXPECT_NE(m2.find(kind), std::string::npos) << m2;
+      EXPECT_EQ(printed, "") << "libjpeg/libpng printed on stderr";
+    }
+  }
+}
+
+// A FIFO never has to be opened for reading (it would block until a writer comes).
+TEST(LoadImage, AFifoOrADirectoryIsRefusedAtOnce) {
+  TempDir dir;
+  ASSERT_EQ(mkfifo((dir / "pipe.png").c_str(), 0644), 0);
+  EXPECT_NE(expect_throw<gg::IoError>([&] { load_garment_image(dir / "pipe.png"); }).find("not a regular file"),
+            std::string::npos);
+  fs::create_directory(dir / "dir.png");
+  EXPECT_NE(expect_throw<gg::IoError>([&] { load_garment_image(dir / "dir.png"); }).find("dir.png: is a directory"),
+            std::string::npos);
+}

@@ -2,10 +2,15 @@
 // fuzz/corpus_seed/<reader>/ must give a mesh or a gg::Error, never a crash.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
+#include "gg/io/gltf.h"
 #include "gg/io/obj.h"
 #include "gg/io/ply.h"
 
@@ -49,4 +54,20 @@ TEST(FuzzRegressions, PlyReaderNeverCrashes) {
     gg::read_ply_from_memory(b, name);
   });
   EXPECT_GT(n, 0) << "no inputs under fuzz/regressions/ply or fuzz/corpus_seed/ply";
+}
+
+// The glTF reader reads files (a .gltf names its buffers): each input is written to a private
+// folder, as the fuzzer does.
+TEST(FuzzRegressions, GltfReaderNeverCrashes) {
+  const fs::path dir = fs::temp_directory_path() / ("gg_fuzz_replay_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "buffer.bin", std::ios::binary) << std::string(64, '\1');
+  const int n = feed_all("gltf", [&](const std::string& b, const std::string&) {
+    const fs::path file = dir / (b.size() >= 4 && std::memcmp(b.data(), "glTF", 4) == 0 ? "in.glb" : "in.gltf");
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << b;
+    gg::read_gltf(file);
+    gg::read_gltf_base_color(file);
+  });
+  fs::remove_all(dir);
+  EXPECT_GT(n, 0) << "no inputs under fuzz/regressions/gltf or fuzz/corpus_seed/gltf";
 }

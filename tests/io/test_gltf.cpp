@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -147,13 +151,10 @@ TEST(Gltf, BadInputNamesTheFile) {
 // Runs the Khronos glTF validator (tools/validate_gltf.mjs, node + npm gltf-validator).
 TEST(Gltf, WrittenGlbPassesKhronosValidator) {
   const fs::path tools = fs::path(GG_SOURCE_DIR) / "tools";
-  if (!fs::exists(tools / "node_modules/gltf-validator/package.json")) {
-    GTEST_SKIP() << "gltf-validator is not installed in " << tools
-                 << "/node_modules (run `npm install` in tools/)";
-  }
-  if (std::system("node --version > /dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "node is not on PATH; cannot run the glTF validator";
-  }
+  // CI must fail, not skip, when the validator is missing: `make deps` installs it.
+  ASSERT_TRUE(fs::exists(tools / "node_modules/gltf-validator/package.json"))
+      << "gltf-validator is not installed in " << tools << "/node_modules (run `make deps`)";
+  ASSERT_EQ(std::system("node --version > /dev/null 2>&1"), 0) << "node is not on PATH (run `make deps`)";
   TempDir dir;
   gg::GlbWriteOptions opt;
   opt.texture = test_texture();
@@ -171,4 +172,79 @@ TEST(Gltf, WrittenGlbPassesKhronosValidator) {
     EXPECT_EQ(status, 0) << out;
     EXPECT_NE(out.find("numErrors=0"), std::string::npos) << out;
   }
+}
+
+// URIs: only data: and relative paths inside the glTF's folder are read. Every other reference is
+// refused before the file is touched: the "secret" here is a FIFO, which would block any reader
+// that opened it, so a run that returns at all did not open it.
+TEST(Gltf, RefusesUrisOutsideItsFolderWithoutTouchingThem) {
+  TempDir dir;
+  fs::create_directories(dir / "model");
+  ASSERT_EQ(mkfifo((dir / "secret.bin").c_str(), 0644), 0);
+  const fs::path secret = dir / "secret.bin";
+  const std::string tail = R"(", "byteLength": 36}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}]})";
+  const std::string head = R"({"asset": {"version": "2.0"}, "buffers": [{"uri": ")";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {secret.string(), "an absolute path"},
+      {"../secret.bin", "climbs out"},
+      {"%2e%2e/secret.bin", "climbs out"},
+      {"..%2Fsecret.bin", "climbs out"},
+      {"sub/../../secret.bin", "climbs out"},
+      {"file://" + secret.string(), "scheme"},
+      {"http://example.com/x.bin", "scheme"},
+      {"..\\\\secret.bin", "backslash"},
+  };
+  for (const auto& [uri, why] : cases) {
+    write_bytes(dir / "model" / "m.gltf", head + uri + tail);
+    const pid_t pid = fork();  // a reader that opens the FIFO blocks: let it block in a child
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      try {
+        gg::read_gltf(dir / "model" / "m.gltf");
+        _exit(1);
+      } catch (const gg::InvalidInputError& e) {
+        const std::string m = e.what();
+        _exit(m.find("m.gltf: buffer 0 refers to") != std::string::npos && m.find(why) != std::string::npos ? 0 : 2);
+      } catch (...) {
+        _exit(3);
+      }
+    }
+    int status = -1;
+    for (int i = 0; i < 1000 && waitpid(pid, &status, WNOHANG) == 0; ++i) usleep(10000);
+    if (waitpid(pid, &status, WNOHANG) == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ADD_FAILURE() << uri << ": the reader opened the file (it blocked on the FIFO)";
+      continue;
+    }
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << uri << ": 1 accepted, 2 wrong message, 3 wrong type (status " << status << ")";
+  }
+  // An image URI is checked the same way.
+  write_bytes(dir / "model" / "i.gltf", R"({"asset": {"version": "2.0"}, "images": [{"uri": "../x.png"}]})");
+  GG_EXPECT_THROW_MSG(gg::read_gltf(dir / "model" / "i.gltf"), gg::InvalidInputError, "image 0 refers to '../x.png'");
+}
+
+// A symbolic link inside the folder that points outside is not followed either.
+TEST(Gltf, DoesNotFollowASymlinkOutOfItsFolder) {
+  TempDir dir;
+  fs::create_directories(dir / "model");
+  write_bytes(dir / "outside.bin", std::string(36, '\0'));
+  fs::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
+  write_bytes(dir / "model" / "m.gltf", R"({"asset": {"version": "2.0"},
+    "buffers": [{"uri": "link.bin", "byteLength": 36}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}]})");
+  GG_EXPECT_THROW_MSG(gg::read_gltf(dir / "model" / "m.gltf"), gg::InvalidInputError, "m.gltf");
+  // The same buffer as a real file inside the folder is read.
+  fs::remove(dir / "model" / "link.bin");
+  std::string tri(36, '\0');
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::memcpy(tri.data(), xyz, sizeof xyz);
+  write_bytes(dir / "model" / "link.bin", tri);
+  EXPECT_EQ(gg::read_gltf(dir / "model" / "m.gltf").V.rows(), 3);
 }

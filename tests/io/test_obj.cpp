@@ -265,3 +265,16 @@ TEST(Obj, FromMemoryMatchesFile) {
   EXPECT_EQ(m.num_vertices(), 4);  // \r\n, lone \r and \n all end lines
   EXPECT_EQ(m.num_faces(), 2);
 }
+
+// tinyobjloader wraps face indices that do not fit in int ("4294967299" would become 3).
+TEST(Obj, RefusesFaceIndicesThatOverflow) {
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  for (const std::string f : {"f 1 2 4294967299\n", "f 1/1 2/1 -4294967297/1\n", "f 1 2 99999999999999999999999\n",
+                              "f 1//2147483648 2//1 3//1\n"}) {
+    GG_EXPECT_THROW_MSG(gg::read_obj_from_memory(v + "vt 0 0\nvn 0 0 1\n" + f, "big.obj"), gg::InvalidInputError,
+                        "big.obj: line 7: index");
+  }
+  // The largest index that fits is not an overflow (it is out of range for this file, though).
+  GG_EXPECT_THROW_MSG(gg::read_obj_from_memory(v + "f 1 2 2147483647\n", "max.obj"), gg::InvalidInputError, "max.obj");
+  EXPECT_EQ(gg::read_obj_from_memory(v + "f 1 2 3\nf -1 -2 -3\n", "ok.obj").F.rows(), 2);
+}

@@ -13,10 +13,19 @@ namespace gg {
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path&)>& write);
 
+// strerror(e) as it reads after "<file>: ": "permission denied", "no such file or directory".
+std::string errno_text(int e);
+
 // Writes a whole string to `path` atomically.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 
-// Reads a whole file; throws IoError naming the file when it cannot be read.
+// Reads a whole file; throws IoError naming the file when it cannot be read, saying why: "no such
+// file", "is a directory", "permission denied", "not a regular file" (a FIFO or a device is never
+// opened for reading, so it cannot make garmentgen wait forever).
 std::string read_text_file(const std::filesystem::path& path);
+
+// Throws the IoError read_text_file would throw unless `path` is a readable regular file (for
+// readers that open files through a library).
+void check_regular_file(const std::filesystem::path& path);
 
 }  // namespace gg

@@ -8,11 +8,13 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
+#include "gg/core/signal_cleanup.h"
 
 namespace gg {
 
@@ -78,70 +80,119 @@ std::vector<std::string> substitute_placeholders(std::vector<std::string> argv,
   return argv;
 }
 
+namespace {
+
+// Kills the child's whole process group (the child and everything it started). Called only while
+// the child is not yet reaped, so its pid (the group's id) cannot belong to anyone else.
+void kill_group(pid_t pgid) { kill(-pgid, SIGKILL); }
+
+}  // namespace
+
 ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s) {
   if (argv.empty()) throw InvalidInputError("empty command");
+  if (!(timeout_s > 0.0) || !std::isfinite(timeout_s)) {
+    throw InvalidInputError(fmt::format("{}: the time-out must be a positive number of seconds", argv[0]));
+  }
+  // Everything the child needs is prepared before fork (no allocation after it).
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string exec_failed_prefix = "cannot run '" + argv[0] + "': ";
   int err_pipe[2];
   if (pipe2(err_pipe, O_CLOEXEC) != 0) throw IoError("cannot create a pipe for the child process");
+  // Signals stay blocked from fork until the child's group is registered, so that a SIGINT in
+  // between can neither miss the child nor run garmentgen's cleanup inside the child.
+  sigset_t block, old;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
+  install_signal_cleanup();
   const pid_t pid = fork();
   if (pid < 0) {
+    const int e = errno;
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
     close(err_pipe[0]);
     close(err_pipe[1]);
-    throw IoError(fmt::format("{}: cannot start ({})", argv[0], std::strerror(errno)));
+    throw IoError(fmt::format("{}: cannot start ({})", argv[0], std::strerror(e)));
   }
   if (pid == 0) {
+    setpgid(0, 0);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) signal(sig, SIG_DFL);
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
     const int devnull = open("/dev/null", O_RDWR);
     dup2(devnull, STDIN_FILENO);
     dup2(devnull, STDOUT_FILENO);
     dup2(err_pipe[1], STDERR_FILENO);
-    setpgid(0, 0);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
     execvp(args[0], args.data());
-    const std::string msg = fmt::format("cannot run '{}': {}\n", argv[0], std::strerror(errno));
-    (void)!write(STDERR_FILENO, msg.data(), msg.size());
+    const char* why = std::strerror(errno);
+    (void)!write(STDERR_FILENO, exec_failed_prefix.data(), exec_failed_prefix.size());
+    (void)!write(STDERR_FILENO, why, std::strlen(why));
+    (void)!write(STDERR_FILENO, "\n", 1);
     _exit(127);
   }
+  setpgid(pid, pid);  // also from the parent: the group exists before anyone may signal it
+  const int slot = register_child_group(pid);
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   close(err_pipe[1]);
+  fcntl(err_pipe[0], F_SETFL, O_NONBLOCK);
+
   ProcessResult r;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   char buf[4096];
+  bool eof = false, exited = false;
+  int status = 0;
+  auto drain = [&] {
+    for (;;) {
+      const ssize_t got = read(err_pipe[0], buf, sizeof buf);
+      if (got > 0) {
+        r.stderr_text.append(buf, std::size_t(got));
+        if (r.stderr_text.size() > 65536) r.stderr_text.erase(0, r.stderr_text.size() - 65536);
+        continue;
+      }
+      if (got == 0) eof = true;
+      return;  // EOF, or nothing more right now (EAGAIN)
+    }
+  };
   for (;;) {
+    // The child's own exit decides, not the pipe: a descendant it left behind may hold stderr.
+    siginfo_t info{};
+    if (waitid(P_PID, id_t(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) {
+      exited = true;
+      drain();
+      kill_group(pid);  // descendants never outlive the program
+      waitpid(pid, &status, 0);
+      break;
+    }
     const double left =
         std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
       r.timed_out = true;
-      kill(-pid, SIGKILL);
-      kill(pid, SIGKILL);
+      kill_group(pid);
+      waitpid(pid, &status, 0);
+      drain();
       break;
     }
-    pollfd p{err_pipe[0], POLLIN, 0};
-    const int n = poll(&p, 1, int(std::min(left, 0.2) * 1000) + 1);
-    if (n > 0) {
-      const ssize_t got = read(err_pipe[0], buf, sizeof buf);
-      if (got <= 0) break;  // EOF: the child closed stderr (usually it exited)
-      r.stderr_text.append(buf, std::size_t(got));
-      if (r.stderr_text.size() > 65536) r.stderr_text.erase(0, r.stderr_text.size() - 65536);
-    }
-  }
-  close(err_pipe[0]);
-  int status = 0;
-  if (!r.timed_out) {
-    // stderr is closed; wait for the exit, still honouring the time-out.
-    while (waitpid(pid, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        r.timed_out = true;
-        kill(-pid, SIGKILL);
-        kill(pid, SIGKILL);
-        break;
-      }
+    if (eof) {
       usleep(2000);
+      continue;
     }
+    pollfd p{err_pipe[0], POLLIN, 0};
+    const int n = poll(&p, 1, int(std::min(left, 0.05) * 1000) + 1);
+    if (n > 0) drain();
   }
-  if (r.timed_out) waitpid(pid, &status, 0);
-  r.exit_code = (!r.timed_out && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  unregister_child_group(slot);
+  close(err_pipe[0]);
+  if (exited && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (exited && WIFSIGNALED(status)) r.signal = WTERMSIG(status);
   return r;
+}
+
+std::string signal_name(int sig) {
+  const char* abbrev = sigabbrev_np(sig);
+  return abbrev ? std::string("SIG") + abbrev : fmt::format("signal {}", sig);
 }
 
 void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
@@ -149,6 +200,10 @@ void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
   const ProcessResult r = run_process(argv, timeout_s);
   if (r.timed_out) {
     throw InvalidInputError(fmt::format("{}: '{}' timed out after {} s", what, argv[0], timeout_s));
+  }
+  if (r.signal != 0) {
+    throw InvalidInputError(
+        fmt::format("{}: '{}' was killed by {}", what, argv[0], signal_name(r.signal)));
   }
   if (r.exit_code != 0) {
     std::string last = r.stderr_text;

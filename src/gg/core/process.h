@@ -22,16 +22,24 @@ std::vector<std::string> substitute_placeholders(std::vector<std::string> argv,
 
 struct ProcessResult {
   int exit_code = -1;      // exit status, or -1 when killed by a signal / the time-out
+  int signal = 0;          // the signal that ended the program (not the time-out's SIGKILL), else 0
   bool timed_out = false;
   std::string stderr_text;  // the last 64 KiB the program wrote to stderr
 };
 
 // Runs argv[0] (looked up on PATH) with the arguments, stdin from /dev/null, stdout discarded,
-// stderr captured; kills it after timeout_s seconds. Throws IoError when it cannot be started.
+// stderr captured, in a process group of its own. The whole group is killed (SIGKILL) after
+// timeout_s seconds, as soon as the program itself exits (descendants it left behind, even ones
+// still holding its stderr, do not outlive it and do not make it "time out"), and when SIGINT,
+// SIGTERM or SIGHUP ends garmentgen (gg/core/signal_cleanup.h). Throws InvalidInputError for a
+// time-out that is not a positive finite number, IoError when the program cannot be started.
 ProcessResult run_process(const std::vector<std::string>& argv, double timeout_s);
 
+// "SIGSEGV" for 11 (the name, not strsignal's description).
+std::string signal_name(int sig);
+
 // Runs the program and throws InvalidInputError "<what>: '<prog>' failed (exit N): <last stderr
-// line>" (or "... timed out after T s") unless it exits with 0.
+// line>", "... timed out after T s" or "... was killed by SIGSEGV" unless it exits with 0.
 void run_process_checked(const std::vector<std::string>& argv, double timeout_s,
                          const std::string& what);
 

@@ -25,6 +25,10 @@ PathSlot g_paths[kSlots];
 std::atomic<pid_t> g_groups[kSlots];
 std::mutex g_mutex;  // serialises registration (never taken in the handler)
 std::atomic<bool> g_installed{false};
+// While a SignalBlock is alive anywhere, a signal delivered to another thread (TBB's workers do
+// not block it) is only noted here and re-raised when the block ends.
+std::atomic<int> g_block_depth{0};
+std::atomic<int> g_pending{0};
 
 const int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
@@ -65,6 +69,10 @@ bool remove_at(int parent_fd, const char* name, int depth) {
 }
 
 void handler(int sig) {
+  if (g_block_depth.load() > 0) {
+    g_pending.store(sig);
+    return;
+  }
   const int saved = errno;
   for (auto& g : g_groups) {
     const pid_t p = g.load();
@@ -147,8 +155,16 @@ SignalBlock::SignalBlock() {
   sigemptyset(&set);
   for (const int s : kSignals) sigaddset(&set, s);
   pthread_sigmask(SIG_BLOCK, &set, reinterpret_cast<sigset_t*>(old_));
+  g_block_depth.fetch_add(1);
 }
 
-SignalBlock::~SignalBlock() { pthread_sigmask(SIG_SETMASK, reinterpret_cast<sigset_t*>(old_), nullptr); }
+SignalBlock::~SignalBlock() {
+  const int depth = g_block_depth.fetch_sub(1) - 1;
+  pthread_sigmask(SIG_SETMASK, reinterpret_cast<sigset_t*>(old_), nullptr);
+  if (depth == 0) {
+    const int sig = g_pending.exchange(0);
+    if (sig != 0) raise(sig);
+  }
+}
 
 }  // namespace gg

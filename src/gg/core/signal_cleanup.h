@@ -30,9 +30,10 @@ void unregister_child_group(int slot);
 // Returns false if something could not be removed.
 bool remove_tree_signal_safe(const char* path);
 
-// Blocks SIGINT, SIGTERM and SIGHUP for the lifetime of the object (the calling thread), so that
-// a short critical step such as publishing an output directory is never cut in half; a signal that
-// arrives meanwhile is delivered when the guard ends.
+// Holds off SIGINT, SIGTERM and SIGHUP for the lifetime of the object, so that a short critical
+// step such as publishing an output directory is never cut in half: they are blocked in the
+// calling thread, and a signal that another thread receives meanwhile is noted by the handler and
+// raised again when the guard ends.
 class SignalBlock {
  public:
   SignalBlock();

@@ -341,6 +341,10 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
   }
+  if (result.rollbacks >= cfg.max_rollbacks && result.stop_reason.find("non-finite") != std::string::npos) {
+    // A run that used up its rollbacks did not converge: no result is better than a wrong one.
+    throw SolverError(fmt::format("the deformation failed numerically ({})", result.stop_reason));
+  }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
     V = deformer.solve(best_P.topRows(3 * nF), best_P.row(3 * nF));

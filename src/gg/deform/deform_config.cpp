@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <set>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/core.h>
@@ -38,12 +42,48 @@ void check_weight(const std::string& name, double value, const std::string& sour
   }
 }
 
+// Reads j[key] into `out` only if it is a value of exactly that type: an integer field takes an
+// integral number that fits (2.0 is fine, 2.5 is not), a seed takes 0..2^64-1, a number must be
+// finite, a flag must be true or false. Nothing is converted silently.
 template <typename T>
 void read_field(const nlohmann::json& j, const char* key, T& out, const std::string& source) {
-  try {
-    out = j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InvalidInputError(fmt::format("{}: '{}' has the wrong type", source, key));
+  const nlohmann::json& v = j.at(key);
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!v.is_boolean()) throw InvalidInputError(fmt::format("{}: '{}' must be true or false", source, key));
+    out = v.get<bool>();
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      throw InvalidInputError(fmt::format("{}: '{}' must be a finite number", source, key));
+    }
+    out = v.get<T>();
+  } else {
+    static_assert(std::is_integral_v<T>);
+    const auto bad = [&] {
+      return InvalidInputError(fmt::format("{}: '{}' must be an integer in {}..{}, got {}", source, key,
+                                           std::numeric_limits<T>::min(), std::numeric_limits<T>::max(),
+                                           v.dump()));
+    };
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw bad();
+      out = static_cast<T>(u);
+    } else if (v.is_number_integer()) {
+      const auto i = v.get<std::int64_t>();
+      if (i < 0 && std::is_unsigned_v<T>) throw bad();
+      if (!std::is_unsigned_v<T> && (i < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+                                     i > static_cast<std::int64_t>(std::numeric_limits<T>::max())))
+        throw bad();
+      out = static_cast<T>(i);
+    } else if (v.is_number_float()) {
+      // Integral floats are exact up to 2^53; beyond that they are no longer one integer.
+      const double d = v.get<double>();
+      if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > 9007199254740992.0 ||
+          d < double(std::numeric_limits<T>::min()) || d > double(std::numeric_limits<T>::max()))
+        throw bad();
+      out = static_cast<T>(d);
+    } else {
+      throw bad();
+    }
   }
 }
 
@@ -68,7 +108,8 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "weights") {
       if (!value.is_object()) throw InvalidInputError(fmt::format("{}: 'weights' must be an object", source));
       for (const auto& [name, w] : value.items()) {
-        if (!w.is_number()) throw InvalidInputError(fmt::format("{}: weight '{}' must be a number", source, name));
+        if (!w.is_number() || !std::isfinite(w.get<double>()))
+          throw InvalidInputError(fmt::format("{}: weight '{}' must be a number", source, name));
         check_weight(name, w.get<double>(), source);
         c.weights[name] = w.get<double>();
       }
@@ -82,6 +123,10 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: sample counts must be >= 16", source));
   if (c.views < 1 || c.view_size < 16)
     throw InvalidInputError(fmt::format("{}: need views >= 1 and view_size >= 16", source));
+  if (c.cd_decay_start < 0 || !(c.cd_decay_final >= 0.0))
+    throw InvalidInputError(fmt::format("{}: need cd_decay_start >= 0 and cd_decay_final >= 0", source));
+  if (!(c.rollback_lr_factor > 0.0 && c.rollback_lr_factor < 1.0) || c.max_rollbacks < 0)
+    throw InvalidInputError(fmt::format("{}: need 0 < rollback_lr_factor < 1 and max_rollbacks >= 0", source));
   return c;
 }
 
@@ -106,10 +151,28 @@ nlohmann::json to_json(const DeformConfig& c) {
 DeformConfig load_deform_config(const std::filesystem::path& path, DeformConfig base) {
   const std::string text = read_text_file(path);
   nlohmann::json j;
+  // nlohmann keeps the last of duplicate keys silently; a config that says two things is refused.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    if (event == nlohmann::json::parse_event_t::object_start) keys.emplace_back();
+    else if (event == nlohmann::json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    else if (event == nlohmann::json::parse_event_t::key && !keys.empty() &&
+             !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInputError(fmt::format("{}: not valid JSON ({})", path.string(), e.what()));
+    std::string why = e.what();
+    const auto at = why.find("parse error");
+    throw InvalidInputError(fmt::format("{}: not valid JSON ({})", path.string(),
+                                        at == std::string::npos ? why : why.substr(at)));
+  }
+  if (!duplicate.empty()) {
+    throw InvalidInputError(fmt::format("{}: key '{}' appears twice", path.string(), duplicate));
   }
   return deform_config_from_json(j, path.string(), std::move(base));
 }

@@ -12,7 +12,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
+#include "gg/io/image_decode.h"
 #include "gg/io/image_io.h"
 
 // Only the header parsers are needed; static linkage keeps this copy of stb_image private to this
@@ -28,19 +30,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::vector<unsigned char> read_bytes(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    throw IoError(fmt::format("{}: cannot open image (no such file)", path.string()));
-  }
-  if (!fs::is_regular_file(path, ec)) {
-    throw IoError(fmt::format("{}: cannot open image (not a regular file)", path.string()));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("{}: cannot open image", path.string()));
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(fmt::format("{}: read failed", path.string()));
-  return bytes;
+  const std::string text = read_text_file(path);  // truthful errors; FIFOs are never opened
+  return std::vector<unsigned char>(text.begin(), text.end());
 }
 
 void check_dimensions(const fs::path& path, double w, double h, const char* what) {
@@ -141,14 +132,24 @@ GarmentImage load_garment_image(const fs::path& path) {
                        const_cast<unsigned char*>(bytes.data()));
   GarmentImage out;
   out.path = path;
-  try {
-    out.bgr = cv::imdecode(buffer, cv::IMREAD_COLOR);  // applies the EXIF orientation
-  } catch (const cv::Exception& e) {
-    throw InvalidInputError(fmt::format("{}: not a readable image ({})", path.string(), e.what()));
+  // Strict decode: a truncated or corrupt PNG/JPEG is refused here, silently (libpng and libjpeg
+  // print nothing), and only clean bytes reach OpenCV below.
+  // PNG comes with its alpha from libpng; everything else is decoded as colour (EXIF orientation
+  // applied), its alpha found below.
+  const bool png = bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G';
+  const cv::Mat strict = decode_image_strict(bytes, path.string(), png);
+  if (strict.channels() == 4) {
+    // PNG (or another format) with alpha: no EXIF orientation to apply.
+    cv::cvtColor(strict, out.bgr, cv::COLOR_BGRA2BGR);
+    check_dimensions(path, out.bgr.cols, out.bgr.rows, " after decoding");
+    std::vector<cv::Mat> ch;
+    cv::split(strict, ch);
+    double amin = 0.0;
+    cv::minMaxLoc(ch[3], &amin);
+    if (amin < 255.0) out.alpha = ch[3].clone();
+    return out;
   }
-  if (out.bgr.empty()) {
-    throw InvalidInputError(fmt::format("{}: not a readable image", path.string()));
-  }
+  out.bgr = strict;
   check_dimensions(path, out.bgr.cols, out.bgr.rows, " after decoding");
 
   // Alpha only exists in the unchanged decode, which ignores the EXIF orientation. Find which of

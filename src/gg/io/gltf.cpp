@@ -1,6 +1,9 @@
 #include "gg/io/gltf.h"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -11,6 +14,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <tiny_gltf.h>
 
@@ -34,25 +38,150 @@ bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*,
   return true;
 }
 
+// URIs a glTF may use: data: URIs, and relative references that stay inside the glTF's own folder.
+// Anything else (absolute paths, "../", schemes such as file: or http:, backslashes) is refused
+// before the file it names is touched. Returns the reason, or "" when the URI is fine.
+std::string uri_problem(const std::string& uri) {
+  if (uri.rfind("data:", 0) == 0) return {};
+  std::string d;  // percent-decoded, as tinygltf decodes it before opening the file
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    const auto hex = [](char c) {
+      return std::isxdigit(static_cast<unsigned char>(c)) ? (std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : (std::tolower(c) - 'a' + 10)) : -1;
+    };
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      d += char(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      d += uri[i];
+    }
+  }
+  for (const std::string& candidate : {uri, d}) {
+    if (candidate.empty()) return "an empty file name";
+    if (candidate.find('\0') != std::string::npos || candidate.find('\\') != std::string::npos)
+      return "a file name with a backslash or NUL";
+    if (candidate.front() == '/' || candidate.front() == '~') return "an absolute path";
+    const std::size_t colon = candidate.find(':'), slash = candidate.find('/');
+    if (colon != std::string::npos && (slash == std::string::npos || colon < slash))
+      return "a URI scheme other than data:";
+    for (const fs::path& c : fs::path(candidate)) {
+      if (c == "..") return "a path that climbs out of the glTF's folder";
+    }
+  }
+  return {};
+}
+
+// The JSON of a .gltf, or of a .glb's first chunk; empty when it cannot be found (tinygltf then
+// reports what is wrong).
+std::string gltf_json_text(const fs::path& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  if (!binary) {
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  unsigned char head[20];
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return {};
+  const auto u32 = [&](int at) {
+    return std::uint32_t(head[at]) | std::uint32_t(head[at + 1]) << 8 | std::uint32_t(head[at + 2]) << 16 |
+           std::uint32_t(head[at + 3]) << 24;
+  };
+  if (std::memcmp(head, "glTF", 4) != 0 || u32(16) != 0x4E4F534Au) return {};
+  const std::uint32_t length = u32(12);
+  std::error_code ec;
+  const auto file_size = fs::file_size(path, ec);
+  if (ec || length > file_size) return {};
+  std::string json(length, '\0');
+  if (!in.read(json.data(), std::streamsize(length))) return {};
+  return json;
+}
+
+// Refuses a model whose buffers or images name files outside its folder (InvalidInputError).
+void check_uris(const fs::path& path, bool binary) {
+  const nlohmann::json j = nlohmann::json::parse(gltf_json_text(path, binary), nullptr, false);
+  if (!j.is_object()) return;
+  for (const char* kind : {"buffers", "images"}) {
+    const auto it = j.find(kind);
+    if (it == j.end() || !it->is_array()) continue;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const auto& item = (*it)[i];
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"].get<std::string>();
+      const std::string why = uri_problem(uri);
+      if (why.empty()) continue;
+      const std::string shown = uri.size() > 80 ? uri.substr(0, 77) + "..." : uri;
+      throw InvalidInputError(fmt::format(
+          "{}: {} {} refers to '{}' ({}); only data: URIs and relative paths inside the glTF's folder are read",
+          path.string(), std::string(kind).substr(0, std::strlen(kind) - 1), i, shown, why));
+    }
+  }
+}
+
+// File access for tinygltf: no path expansion, and nothing outside the glTF's folder is opened,
+// even through a symbolic link (a second line of defence behind check_uris).
+struct Sandbox {
+  fs::path folder;  // canonical
+};
+
+bool sandbox_contains(const Sandbox& box, const std::string& file) {
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(fs::path(file), ec);
+  if (ec) return false;
+  const fs::path rel = real.lexically_relative(box.folder);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+tinygltf::FsCallbacks sandbox_callbacks(Sandbox* box) {
+  tinygltf::FsCallbacks cb;
+  cb.ExpandFilePath = [](const std::string& p, void*) { return p; };
+  cb.FileExists = [](const std::string& p, void* ud) {
+    std::error_code ec;
+    return sandbox_contains(*static_cast<Sandbox*>(ud), p) && fs::is_regular_file(p, ec);
+  };
+  cb.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& p, void* ud) {
+    if (!sandbox_contains(*static_cast<Sandbox*>(ud), p)) {
+      if (err) *err = "outside the glTF's folder";
+      return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, p, nullptr);
+  };
+  cb.WriteWholeFile = [](std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "the reader writes nothing";
+    return false;
+  };
+  cb.user_data = box;
+  return cb;
+}
+
 tinygltf::Model load_model(const fs::path& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw IoError(fmt::format("{}: cannot open file (no such file)", path.string()));
-  }
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw IoError(fmt::format("{}: is a directory", path.string()));
+  if (!fs::exists(st)) throw IoError(fmt::format("{}: cannot open file (no such file)", path.string()));
+  if (!fs::is_regular_file(st)) throw IoError(fmt::format("{}: not a regular file", path.string()));
   {
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw IoError(fmt::format("{}: cannot open file", path.string()));
+    if (!probe) {
+      throw IoError(fmt::format("{}: cannot open file ({})", path.string(),
+                                errno == EACCES ? "permission denied" : std::strerror(errno)));
+    }
   }
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_encoded, nullptr);
-  tinygltf::Model model;
-  std::string err, warn;
   std::string ext = path.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                                : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+  const bool binary = ext == ".glb";
+  check_uris(path, binary);
+  Sandbox box{fs::weakly_canonical(fs::absolute(path).parent_path(), ec)};
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(keep_encoded, nullptr);
+  loader.SetFsCallbacks(sandbox_callbacks(&box));
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    for (char& c : err) {
+      if (c == '\n') c = ';';
+    }
     throw InvalidInputError(fmt::format("{}: not a valid glTF file ({})", path.string(),
                                         err.empty() ? "unknown error" : err));
   }

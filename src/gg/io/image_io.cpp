@@ -3,25 +3,24 @@
 #include <fstream>
 #include <vector>
 
+#include <cerrno>
+
 #include <fmt/core.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
+#include "gg/io/image_decode.h"
 
 namespace gg {
 namespace fs = std::filesystem;
 
 namespace {
 
-void check_readable(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw IoError(fmt::format("{}: cannot open image (no such file)", path.string()));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("{}: cannot open image", path.string()));
+std::vector<unsigned char> read_bytes(const fs::path& path) {
+  const std::string text = read_text_file(path);  // truthful errors; FIFOs are never opened
+  return std::vector<unsigned char>(text.begin(), text.end());
 }
 
 }  // namespace
@@ -40,31 +39,13 @@ cv::Mat to_8bit(const cv::Mat& img) {
 }
 
 cv::Mat read_image(const fs::path& path) {
-  check_readable(path);
-  cv::Mat img = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (img.empty()) {
-    throw InvalidInputError(fmt::format("{}: not a readable image", path.string()));
-  }
-  return img;
+  return decode_image_strict(read_bytes(path), path.string(), false);
 }
 
 cv::Mat read_image_rgba(const fs::path& path) {
-  check_readable(path);
-  cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (img.empty()) {
-    throw InvalidInputError(fmt::format("{}: not a readable image", path.string()));
-  }
-  img = to_8bit(img);
-  cv::Mat out;
-  switch (img.channels()) {
-    case 1: cv::cvtColor(img, out, cv::COLOR_GRAY2BGRA); break;
-    case 3: cv::cvtColor(img, out, cv::COLOR_BGR2BGRA); break;
-    case 4: out = img; break;
-    default:
-      throw InvalidInputError(
-          fmt::format("{}: unsupported number of channels ({})", path.string(), img.channels()));
-  }
-  return out;
+  cv::Mat img = decode_image_strict(read_bytes(path), path.string(), true);
+  if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2BGRA);
+  return img;
 }
 
 void write_png(const cv::Mat& image, const fs::path& path) {
@@ -82,7 +63,7 @@ void write_png(const cv::Mat& image, const fs::path& path) {
   if (!ok) throw IoError(fmt::format("{}: PNG encoding failed", path.string()));
   write_atomically(path, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw IoError(fmt::format("{}: cannot open for writing", path.string()));
+    if (!out) throw IoError(fmt::format("{}: cannot open for writing ({})", path.string(), errno_text(errno)));
     out.write(reinterpret_cast<const char*>(bytes.data()),
               static_cast<std::streamsize>(bytes.size()));
     out.close();

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include <cerrno>
+
 #include <fmt/core.h>
 #include <tiny_obj_loader.h>
 
@@ -86,6 +88,30 @@ int parse_numbers(std::string_view rest, double* out, int max, const std::string
   return n;
 }
 
+// tinyobjloader parses face indices into int with wrap-around ("4294967299" becomes 3): every
+// index of an f/l/p line must be an integer that fits, checked here before it gets there.
+void check_indices(std::string_view rest, const std::string& source, long line) {
+  std::size_t i = 0;
+  while (i < rest.size()) {
+    const char c = rest[i];
+    if (c == '#') break;
+    if (c == '-' || c == '+' || (c >= '0' && c <= '9')) {
+      std::size_t j = i + 1;
+      while (j < rest.size() && rest[j] >= '0' && rest[j] <= '9') ++j;
+      long long v = 0;
+      const char* b = rest.data() + i + (c == '+' ? 1 : 0);
+      const auto [ptr, ec] = std::from_chars(b, rest.data() + j, v);
+      if (ec == std::errc::result_out_of_range || (ec == std::errc() && (v > 2147483647LL || v < -2147483647LL))) {
+        throw InvalidInputError(fmt::format("{}: line {}: index '{}' is out of range", source, line,
+                                            std::string(rest.substr(i, std::min<std::size_t>(j - i, 40)))));
+      }
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+}
+
 // Splits lines exactly like tinyobjloader (\n, \r\n or a lone \r) and parses v / vt / vn.
 Coordinates scan_coordinates(std::string_view text, const std::string& source) {
   Coordinates c;
@@ -102,6 +128,10 @@ Coordinates scan_coordinates(std::string_view text, const std::string& source) {
     }
     ++line;
     while (!l.empty() && is_space(l.front())) l.remove_prefix(1);
+    if (l.size() >= 2 && (l[0] == 'f' || l[0] == 'l' || l[0] == 'p') && is_space(l[1])) {
+      check_indices(l.substr(2), source, line);
+      continue;
+    }
     if (l.size() < 2 || l[0] != 'v') continue;
     double x[3] = {0.0, 0.0, 0.0};
     if (is_space(l[1])) {
@@ -414,7 +444,7 @@ fs::path relative_to(const fs::path& file, const fs::path& base_file) {
 
 void write_string(const fs::path& tmp, const std::string& text, const fs::path& path) {
   std::ofstream out(tmp, std::ios::binary);
-  if (!out) throw IoError(fmt::format("{}: cannot open for writing", path.string()));
+  if (!out) throw IoError(fmt::format("{}: cannot open for writing ({})", path.string(), errno_text(errno)));
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
   out.close();
   if (!out) throw IoError(fmt::format("{}: write failed", path.string()));

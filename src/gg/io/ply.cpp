@@ -9,6 +9,8 @@
 #include <fstream>
 #include <vector>
 
+#include <cerrno>
+
 #include <fmt/core.h>
 
 #include "gg/core/atomic_file.h"
@@ -466,7 +468,7 @@ void write_ply(const TriMesh& m, const fs::path& path) {
   }
   write_atomically(path, [&](const fs::path& tmp) {
     std::ofstream os(tmp, std::ios::binary);
-    if (!os) throw IoError(fmt::format("{}: cannot open for writing", path.string()));
+    if (!os) throw IoError(fmt::format("{}: cannot open for writing ({})", path.string(), errno_text(errno)));
     os.write(out.data(), static_cast<std::streamsize>(out.size()));
     os.close();
     if (!os) throw IoError(fmt::format("{}: write failed", path.string()));

@@ -1,5 +1,6 @@
 #include "gg/mesh/tri_mesh.h"
 
+#include <Eigen/Geometry>
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
@@ -62,6 +63,20 @@ void validate(const TriMesh& m, const std::string& source) {
   if (m.face_material.size() != 0 && m.face_material.size() != m.F.rows()) {
     throw InvalidInputError(fmt::format("{}: face material count does not match faces", source));
   }
+}
+
+void check_has_shape(const TriMesh& m, const std::string& source) {
+  validate(m, source);
+  const Eigen::RowVector3d ext = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  const double longest = ext.maxCoeff();
+  if (!(longest > 0.0)) throw InvalidInputError(fmt::format("{}: the mesh has zero extent", source));
+  // Relative to the mesh's size: faces thinner than rounding are degenerate too.
+  const double eps = 1e-24 * longest * longest;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    if ((b - a).cross(c - a).norm() > eps) return;
+  }
+  throw InvalidInputError(fmt::format("{}: every face has zero area (the mesh is degenerate)", source));
 }
 
 }  // namespace gg

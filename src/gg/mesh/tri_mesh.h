@@ -45,4 +45,9 @@ struct TriMesh {
 // name), e.g. "shirt.obj: 12 faces reference vertex 4031, but the file has 4000 vertices".
 void validate(const TriMesh& mesh, const std::string& source);
 
+// What deforming, aligning or texturing a mesh needs beyond validate(): a bounding box that is
+// not flat in every direction and at least one face of non-zero area. Throws InvalidInputError
+// "<source>: the mesh has zero extent" / "<source>: every face has zero area".
+void check_has_shape(const TriMesh& mesh, const std::string& source);
+
 }  // namespace gg

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <system_error>
 
 #include <fmt/core.h>
@@ -12,6 +14,7 @@
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/core/process.h"
+#include "gg/core/staging_dir.h"
 #include "gg/deform/deform.h"
 #include "gg/eval/deform_report.h"
 #include "gg/guide/inflate.h"
@@ -44,52 +47,6 @@ DeformConfig GenerateOptions::default_generate_config() {
 }
 
 namespace {
-
-// A temporary directory beside `out`, removed unless released.
-class StagingDir {
- public:
-  explicit StagingDir(const fs::path& out) {
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    path_ = parent / fmt::format(".{}.partial-{}", out.filename().string(), long(getpid()));
-    fs::remove_all(path_, ec);
-    if (!fs::create_directory(path_, ec) || ec) {
-      throw IoError(fmt::format("{}: cannot create output directory", out.string()));
-    }
-  }
-  ~StagingDir() {
-    if (!released_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  // Moves the staged files into `out` (created if needed; same-named entries are replaced).
-  void commit(const fs::path& out) {
-    std::error_code ec;
-    if (!fs::exists(out)) {
-      fs::rename(path_, out, ec);
-      if (!ec) {
-        released_ = true;
-        return;
-      }
-    }
-    fs::create_directories(out, ec);
-    for (const auto& entry : fs::directory_iterator(path_)) {
-      const fs::path dest = out / entry.path().filename();
-      fs::remove_all(dest, ec);
-      fs::rename(entry.path(), dest, ec);
-      if (ec) throw IoError(fmt::format("{}: cannot write ({})", dest.string(), ec.message()));
-    }
-    fs::remove_all(path_, ec);
-    released_ = true;
-  }
-
- private:
-  fs::path path_;
-  bool released_ = false;
-};
 
 struct Box2 {
   double x0, y0, x1, y1;
@@ -142,13 +99,8 @@ nlohmann::json matrix_json(const PixelFromXy& A) {
   return {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
 }
 
-}  // namespace
-
-nlohmann::json generate_garment(const GenerateOptions& o) {
-  if (o.out.empty()) throw InvalidInputError("generate: --out is required");
-  if (!o.guide.empty() && !o.guide_cmd.empty()) {
-    throw InvalidInputError("generate: give either --guide or --guide-cmd, not both");
-  }
+// The pipeline, writing every output into the staging folder.
+nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   nlohmann::json report;
   std::vector<std::string> warnings;
 
@@ -182,10 +134,21 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   } else {
     templ = load_template(o.template_spec);
   }
+  check_has_shape(templ, o.template_spec);
+  int texture_size = o.texture_size;
+  if (!templ.has_uvs()) {
+    if (texture_size > 0) {
+      throw InvalidInputError(fmt::format(
+          "{}: the template has no UVs, so no texture can be made; give --texture-size 0 or a template with UVs",
+          o.template_spec));
+    }
+    if (texture_size < 0) warnings.push_back("the template has no UVs: no texture was made");
+    texture_size = 0;
+  } else if (texture_size < 0) {
+    texture_size = 1024;
+  }
   const Eigen::RowVector3d ext = templ.V.colwise().maxCoeff() - templ.V.colwise().minCoeff();
   const double template_depth_to_width = ext.z() / std::max(ext.x(), 1e-12);
-
-  StagingDir stage(o.out);
 
   // 3. Guide mesh.
   TriMesh guide;
@@ -194,6 +157,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   if (!o.guide.empty() || !o.guide_cmd.empty()) {
     if (!o.guide.empty()) {
       guide = read_mesh(o.guide);
+      check_has_shape(guide, o.guide.string());
       guide_source = "file " + o.guide.string();
     } else {
       const fs::path mask_file = stage.path() / "mask.png";
@@ -205,10 +169,19 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
       info("generate: running guide program '{}'", argv.front());
       run_process_checked(argv, o.guide_timeout_s, "--guide-cmd");
       if (!fs::exists(out_file)) {
-        throw InvalidInputError(fmt::format("--guide-cmd: '{}' exited without writing {}",
-                                            argv.front(), out_file.string()));
+        throw InvalidInputError(
+            fmt::format("--guide-cmd: '{}' exited with 0 without writing its mesh ({{out}})", argv.front()));
       }
-      guide = read_mesh(out_file);
+      try {
+        guide = read_mesh(out_file);
+        check_has_shape(guide, out_file.string());
+      } catch (const InvalidInputError& e) {
+        // Name the program, not the scratch file it wrote.
+        std::string m = e.what();
+        const std::string f = out_file.string();
+        if (m.rfind(f, 0) == 0) m = fmt::format("--guide-cmd: the mesh '{}' wrote", argv.front()) + m.substr(f.size());
+        throw InvalidInputError(m);
+      }
       fs::remove(out_file);
       guide_source = "command " + argv.front();
     }
@@ -216,7 +189,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   } else {
     InflateOptions io;
     io.depth_to_width = o.guide_thickness > 0 ? o.guide_thickness : template_depth_to_width;
-    InflateResult inflated = inflate_mask(seg.mask, io);
+    InflateResult inflated = with_source(o.image.string(), [&] { return inflate_mask(seg.mask, io); });
     guide = std::move(inflated.mesh);
     A = inflated.pixel_from_xy;
     guide_source = fmt::format("silhouette inflation (depth/width {:.3f})", io.depth_to_width);
@@ -238,7 +211,8 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   const double f = std::min(1.0, double(o.silhouette_side) / std::max(seg.mask.cols, seg.mask.rows));
   cv::resize(seg.mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
   fit.pixel_from_xy = scale_pixel_from_xy(A, f);
-  const DeformResult r = deform_to_guide(templ, guide, o.deform, fit);
+  const DeformResult r =
+      with_source(o.template_spec, [&] { return deform_to_guide(templ, guide, o.deform, fit); });
 
   // 5. Export into the staging directory, then move it into place.
   nlohmann::json extra;
@@ -264,7 +238,7 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     const cv::Mat placed = silhouette_in_image(garment.V, garment.F, A, seg.mask.cols, seg.mask.rows);
     fit_report["silhouette_iou"] = mask_iou(placed, seg.mask > 127);
   }
-  if (o.texture_size > 0 && garment.has_uvs()) {
+  if (texture_size > 0) {
     TextureInputs ti;
     if (!o.back_image.empty()) {
       GarmentImage back = load_garment_image(o.back_image);
@@ -273,12 +247,12 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
     }
     std::unique_ptr<Painter> painter;
     if (!o.painter_cmd.empty()) {
-      painter = std::make_unique<CommandPainter>(o.painter_cmd, stage.path() / "painter");
+      painter = std::make_unique<CommandPainter>(o.painter_cmd, stage.path() / "painter", o.painter_timeout_s);
       ti.painter = painter.get();
     }
     ti.prompt = o.prompt;
     TextureOptions to;
-    to.size = o.texture_size;
+    to.size = texture_size;
     const TextureResult tex = estimate_texture(garment, image.bgr, seg.mask, A, ti, to);
     write_png(tex.texture, stage.path() / "texture.png");
     ObjWriteOptions obj;
@@ -311,9 +285,52 @@ nlohmann::json generate_garment(const GenerateOptions& o) {
   const nlohmann::json written =
       nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
   write_text_file(stage.path() / "report.html", report_html(written));
-  stage.commit(o.out);
+  stage.publish();
   for (const auto& w : warnings) warn("{}", w);
   return written;
+}
+
+// Everything about the options that can be known without reading an input: impossible values are
+// usage errors, missing input files bad input, all before any work starts.
+void check_options(const GenerateOptions& o) {
+  if (o.out.empty()) throw UsageError("--out: the output directory name is empty");
+  if (!o.guide.empty() && !o.guide_cmd.empty()) {
+    throw UsageError("generate: give either --guide or --guide-cmd, not both");
+  }
+  const auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0.0) throw UsageError(fmt::format("{}: must be a finite number > 0, got {}", name, v));
+  };
+  positive(o.guide_timeout_s, "--guide-timeout");
+  positive(o.painter_timeout_s, "--painter-timeout");
+  if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
+  if (o.texture_size != -1 && o.texture_size != 0 &&
+      (o.texture_size < kMinTextureSize || o.texture_size > kMaxTextureSize)) {
+    throw UsageError(fmt::format("--texture-size: must be 0 (no texture) or {}..{}, got {}", kMinTextureSize,
+                                 kMaxTextureSize, o.texture_size));
+  }
+  const auto command = [](const std::string& cmd, const char* name, std::map<std::string, std::string> keys) {
+    if (cmd.empty()) return;
+    try {
+      substitute_placeholders(split_command(cmd), keys);
+    } catch (const InvalidInputError& e) {
+      throw UsageError(fmt::format("{}: {}", name, e.what()));
+    }
+  };
+  command(o.guide_cmd, "--guide-cmd", {{"image", ""}, {"mask", ""}, {"out", ""}});
+  command(o.painter_cmd, "--painter-cmd", {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
+  for (const fs::path& f : {o.image, o.mask, o.guide, o.back_image}) {
+    std::error_code ec;
+    if (!f.empty() && !fs::exists(f, ec)) throw IoError(fmt::format("{}: no such file", f.string()));
+  }
+}
+
+}  // namespace
+
+nlohmann::json generate_garment(const GenerateOptions& o) {
+  check_options(o);
+  // Taken before any work: a foreign --out or a concurrent run is refused at once.
+  StagingDir stage(o.out);
+  return stage.run([&] { return generate_into(o, stage); });
 }
 
 }  // namespace gg

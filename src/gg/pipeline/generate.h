@@ -21,11 +21,13 @@ struct GenerateOptions {
   double guide_timeout_s = 600.0;
   double guide_thickness = 0.0;  // guide depth / width; 0 = the template's ratio
   int silhouette_side = 256;     // longest side of the mask used by the silhouette loss
-  // Texture: atlas size (0 = no texture), optional back photo and external painter program
-  // ({render} {mask} {depth} {out} {prompt}).
-  int texture_size = 1024;
+  // Texture: atlas size (0 = no texture; -1 = 1024 when the template has UVs, else none, with a
+  // warning; a size > 0 with a template without UVs is refused), optional back photo and external
+  // painter program ({render} {mask} {depth} {out} {prompt}) with its time-out.
+  int texture_size = -1;
   std::filesystem::path back_image;
   std::string painter_cmd;
+  double painter_timeout_s = 600.0;
   std::string prompt = "a garment";
   DeformConfig deform = default_generate_config();
   std::filesystem::path out;
@@ -33,9 +35,11 @@ struct GenerateOptions {
   static DeformConfig default_generate_config();
 };
 
-// Runs the whole pipeline and writes DIR (see the README). Everything is written into a
-// temporary directory beside DIR first and moved into place at the end, so a failed run leaves
-// no partial output. Returns the report that was written to DIR/report.json.
+// Runs the whole pipeline and writes DIR (see the README) through gg/core/staging_dir.h: staged
+// beside DIR and published at the end, so a failed or interrupted run leaves an earlier result
+// intact. Option values are checked before any work (UsageError for impossible values, such as a
+// time-out that is not a positive number or an unknown placeholder in a command; IoError for an
+// input file that does not exist). Returns the report that was written to DIR/report.json.
 nlohmann::json generate_garment(const GenerateOptions& options);
 
 }  // namespace gg

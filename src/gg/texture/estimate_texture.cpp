@@ -62,6 +62,9 @@ TextureResult estimate_texture(const TriMesh& mesh, const cv::Mat& image, const 
   if (!extra.back_image.empty() &&
       (extra.back_image.size() != image.size() || extra.back_image.type() != CV_8UC3))
     throw InvalidInputError("texture: the back image must be 8-bit BGR and of the front image's size");
+  if (o.size < kMinTextureSize || o.size > kMaxTextureSize)
+    throw UsageError(fmt::format("texture: the atlas size must be {}..{}, got {}", kMinTextureSize,
+                                 kMaxTextureSize, o.size));
   if (o.padding < 0 || o.max_views < 0 || o.view_size < 16)
     throw InvalidInputError("texture: padding and max_views must be >= 0, view_size >= 16");
   validate(mesh, "texture");

@@ -16,8 +16,12 @@
 
 namespace gg {
 
+// The atlas sizes every command accepts (generate's --texture-size 0 means "no texture").
+inline constexpr int kMinTextureSize = 16;
+inline constexpr int kMaxTextureSize = 8192;
+
 struct TextureOptions {
-  int size = 1024;            // atlas width = height
+  int size = 1024;            // atlas width = height, kMinTextureSize..kMaxTextureSize
   int padding = 16;           // gutter texels padded around every chart
   bool view_selection = true;  // paint further views chosen automatically
   int max_views = 6;          // at most this many painted views

@@ -80,7 +80,7 @@ cv::Mat CommandPainter::paint(const ViewRequest& r) {
   run_process_checked(argv, timeout_s_, "--painter-cmd");
   if (!std::filesystem::exists(out)) {
     throw InvalidInputError(
-        fmt::format("--painter-cmd: '{}' exited without writing {}", argv[0], out.string()));
+        fmt::format("--painter-cmd: '{}' exited with 0 without writing its image ({{out}})", argv[0]));
   }
   cv::Mat img = read_image(out);
   if (img.size() != r.render.size()) cv::resize(img, img, r.render.size(), 0, 0, cv::INTER_AREA);
