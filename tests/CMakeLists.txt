@@ -24,6 +24,7 @@ gg_test_module(eval)
 gg_test_module(guide)
 gg_test_module(texture gg_eval)
 gg_test_module(pipeline)
+gg_test_module(sim)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_srcs)
   add_executable(gg_test_cli ${cli_srcs})
@@ -34,3 +35,14 @@ if(cli_srcs)
   add_dependencies(gg_test_cli garmentgen)
   gtest_discover_tests(gg_test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
+gg_test_module(serve)
+if(TARGET gg_test_serve)
+  target_compile_definitions(gg_test_serve PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+  add_dependencies(gg_test_serve garmentgen)
+endif()
+# The studio page in a real browser (Playwright + Debian chromium, see tests/serve/studio_browser.mjs).
+# It fails, never skips, when node, chromium or playwright-core are missing.
+add_test(NAME studio_browser
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
+          ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
+set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 150)

@@ -36,7 +36,11 @@ void register_deform(CLI::App& app) {
     const TriMesh guide = read_mesh(a->guide);
     check_has_shape(templ, a->templ);
     check_has_shape(guide, a->guide);
-    const DeformResult r = with_source(a->templ, [&] { return deform_to_guide(templ, guide, config); });
+    const DeformResult r = with_source(a->templ, [&] {
+      DeformResult d = deform_to_guide(templ, guide, config);
+      require_numerical_success(d);
+      return d;
+    });
     stage.run([&] {
       write_deform_outputs(stage.path(), templ, guide, r, config,
                            {{"template_file", a->templ}, {"guide_file", a->guide}});

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   gg::cli::register_inflate(app);
   gg::cli::register_texture(app);
   gg::cli::register_paint(app);
+  gg::cli::register_serve(app);
 
   // Every failure is exactly one line on stderr: "garmentgen: error: <file or option>: <problem>".
   auto fail = [](int code, std::string message) {

@@ -19,6 +19,7 @@
 #include "gg/eval/deform_report.h"
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
+#include "gg/guide/mask_command.h"
 #include "gg/guide/segment.h"
 #include "gg/eval/silhouette.h"
 #include "gg/io/gltf.h"
@@ -104,7 +105,12 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   nlohmann::json report;
   std::vector<std::string> warnings;
 
+  // Fractions of the whole run at which each stage starts (the deformation dominates).
+  auto stage_started = [&](const char* stage, double fraction) {
+    if (o.on_progress) o.on_progress({.stage = stage, .fraction = fraction});
+  };
   // 1. Image and mask.
+  stage_started("mask", 0.0);
   const GarmentImage image = load_garment_image(o.image);
   SegmentResult seg;
   if (!o.mask.empty()) {
@@ -113,13 +119,17 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
     if (cv::countNonZero(seg.mask > 127) < 0.005 * double(seg.mask.total())) {
       throw InvalidInputError(fmt::format("{}: the mask covers less than 0.5% of the image", o.mask.string()));
     }
+  } else if (!o.mask_cmd.empty()) {
+    seg = run_mask_command(o.mask_cmd, o.image, image.bgr.size(), o.mask_timeout_s);
   } else {
     seg = segment_garment(image, {.sketch = o.sketch});
   }
   for (const auto& w : seg.warnings) warnings.push_back(w);
-  info("generate: mask by {} ({} x {} px)", seg.method, seg.mask.cols, seg.mask.rows);
+  info("generate: mask by {} ({} x {} px, confidence {:.2f})", seg.method, seg.mask.cols,
+       seg.mask.rows, seg.confidence);
 
   // 2. Template.
+  stage_started("template", 0.04);
   TriMesh templ;
   std::string template_name = o.template_spec;
   if (o.template_spec == "auto") {
@@ -151,6 +161,7 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   const double template_depth_to_width = ext.z() / std::max(ext.x(), 1e-12);
 
   // 3. Guide mesh.
+  stage_started("guide", 0.08);
   TriMesh guide;
   PixelFromXy A;
   std::string guide_source;
@@ -211,8 +222,25 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   const double f = std::min(1.0, double(o.silhouette_side) / std::max(seg.mask.cols, seg.mask.rows));
   cv::resize(seg.mask, fit.mask, cv::Size(), f, f, cv::INTER_AREA);
   fit.pixel_from_xy = scale_pixel_from_xy(A, f);
-  const DeformResult r =
-      with_source(o.template_spec, [&] { return deform_to_guide(templ, guide, o.deform, fit); });
+  stage_started("deform", 0.12);
+  IterationCallback on_iteration;
+  if (o.on_progress) {
+    on_iteration = [&](const IterationLog& log, const MatX3d& V, const MatX3i& F) {
+      const int n = std::max(1, o.deform.iterations);
+      o.on_progress({.stage = "deform",
+                     .fraction = 0.12 + 0.73 * double(log.iteration + 1) / n,
+                     .iteration = log.iteration + 1,
+                     .iterations = n,
+                     .log = &log,
+                     .V = &V,
+                     .F = &F});
+    };
+  }
+  const DeformResult r = with_source(o.template_spec, [&] {
+    DeformResult d = deform_to_guide(templ, guide, o.deform, fit, on_iteration);
+    require_numerical_success(d);
+    return d;
+  });
 
   // 5. Export into the staging directory, then move it into place.
   nlohmann::json extra;
@@ -222,6 +250,13 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   extra["image_camera"]["convention"] =
       "pixel (origin top-left, y down) = pixel_from_xy * (x, y, 1) of a result vertex";
   extra["mask_method"] = seg.method;
+  extra["mask_confidence"] = seg.confidence;
+  for (const auto& c : seg.candidates) {
+    extra["mask_candidates"].push_back({{"name", c.name},
+                                        {"score", c.score},
+                                        {"compactness", c.compactness},
+                                        {"edge_support", c.edge_support}});
+  }
   extra["template"] = template_name;
   extra["guide"] = guide_source;
   extra["warnings"] = warnings;
@@ -239,6 +274,7 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
     fit_report["silhouette_iou"] = mask_iou(placed, seg.mask > 127);
   }
   if (texture_size > 0) {
+    stage_started("texture", 0.85);
     TextureInputs ti;
     if (!o.back_image.empty()) {
       GarmentImage back = load_garment_image(o.back_image);
@@ -269,6 +305,7 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
   } else {
     write_glb(garment, stage.path() / "garment.glb");
   }
+  stage_started("export", 0.95);
   {
     // The report on disk gets the sections computed after the deformation outputs.
     nlohmann::json j = nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
@@ -286,6 +323,7 @@ nlohmann::json generate_into(const GenerateOptions& o, StagingDir& stage) {
       nlohmann::json::parse(read_text_file(stage.path() / "report.json"));
   write_text_file(stage.path() / "report.html", report_html(written));
   stage.publish();
+  stage_started("done", 1.0);
   for (const auto& w : warnings) warn("{}", w);
   return written;
 }
@@ -297,10 +335,14 @@ void check_options(const GenerateOptions& o) {
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
     throw UsageError("generate: give either --guide or --guide-cmd, not both");
   }
+  if (!o.mask.empty() && !o.mask_cmd.empty()) {
+    throw UsageError("generate: give either --mask or --mask-cmd, not both");
+  }
   const auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0.0) throw UsageError(fmt::format("{}: must be a finite number > 0, got {}", name, v));
   };
   positive(o.guide_timeout_s, "--guide-timeout");
+  positive(o.mask_timeout_s, "--mask-timeout");
   positive(o.painter_timeout_s, "--painter-timeout");
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
   if (o.texture_size != -1 && o.texture_size != 0 &&
@@ -317,6 +359,7 @@ void check_options(const GenerateOptions& o) {
     }
   };
   command(o.guide_cmd, "--guide-cmd", {{"image", ""}, {"mask", ""}, {"out", ""}});
+  command(o.mask_cmd, "--mask-cmd", {{"image", ""}, {"out", ""}});
   command(o.painter_cmd, "--painter-cmd", {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
   for (const fs::path& f : {o.image, o.mask, o.guide, o.back_image}) {
     std::error_code ec;
