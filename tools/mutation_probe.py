@@ -91,7 +91,7 @@ def main() -> int:
                 bad += 1
                 kept = os.path.join(keep, f"{ext}_{k}_{code}.{ext}")
                 os.replace(path, kept)
-                print(f"FAIL {kept}: exit {code}: {err.strip()[:200]}")
+                print(f"FAIL {kept}: exit {code}: {err.strip()[:200]}", flush=True)
             else:
                 os.remove(path)
     for (ext, code), n in sorted(codes.items(), key=str):
