@@ -6,7 +6,7 @@ GG_WERROR ?= OFF
 CMAKE_FLAGS ?=
 DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libnanoflann-dev \
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
-  libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
+  libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libjpeg62-turbo-dev \
   clang libclang-rt-14-dev libcpp-httplib-dev chromium libcsv-dev slurm-wlm munge libcgal-dev libzip-dev \
   zlib1g-dev
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
@@ -25,7 +25,7 @@ deps:
 	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
 	fi
 	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
-	  (cd tools && npm install --no-audit --no-fund --silent) || echo "warning: npm install in tools/ failed; GLB validation tests will be skipped and the studio browser test will fail"; \
+	  (cd tools && npm install --no-audit --no-fund --silent) || { echo "error: npm install in tools/ failed; the GLB validation tests and the studio browser test need it" >&2; exit 1; }; \
 	fi
 	@if [ ! -f web/studio/node_modules/three/package.json ] || [ ! -x web/studio/node_modules/.bin/esbuild ]; then \
 	  (cd web/studio && npm install --no-audit --no-fund --silent) || echo "warning: npm install in web/studio/ failed; the studio page will not be built"; \
@@ -51,7 +51,7 @@ bench: build
 
 fuzz:
 	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DGG_BUILD_FUZZ=ON -DGG_BUILD_TESTS=OFF -DGG_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_obj fuzz_ply
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_obj fuzz_ply fuzz_gltf
 	bash fuzz/run.sh build-fuzz/bin 60
 
 format:

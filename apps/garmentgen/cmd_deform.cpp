@@ -5,7 +5,10 @@
 #include "commands.h"
 #include "deform_options.h"
 #include "format_option.h"
+#include "validators.h"
+#include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/staging_dir.h"
 #include "gg/deform/deform.h"
 #include "gg/pipeline/deform_outputs.h"
 #include "gg/io/mesh_io.h"
@@ -26,16 +29,23 @@ void register_deform(CLI::App& app) {
                   "Template mesh (.obj/.ply/.gltf/.glb) or a built-in name (tshirt, tank-top, dress, skirt, trousers)")
       ->required();
   cmd->add_option("--guide", a->guide, "Guide mesh, watertight and coarse")->required();
-  cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--out", a->out, "Output directory")->required()->check(non_empty());
   cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
       ->capture_default_str()
       ->check(mesh_formats_validator());
   a->deform.add_to(cmd);
   cmd->callback([a] {
     const DeformConfig config = a->deform.resolve(DeformConfig{});
+    StagingDir stage(a->out);  // before any work: a foreign --out or a concurrent run is refused
     const TriMesh templ = load_template(a->templ);
     const TriMesh guide = read_mesh(a->guide);
-    const DeformResult r = deform_to_guide(templ, guide, config);
+    check_has_shape(templ, a->templ);
+    check_has_shape(guide, a->guide);
+    const DeformResult r = with_source(a->templ, [&] {
+      DeformResult d = deform_to_guide(templ, guide, config);
+      require_numerical_success(d);
+      return d;
+    });
     nlohmann::json extra = report_header("deform", "guide");
     if (is_builtin_template(a->templ)) {
       extra["template"] = a->templ;
@@ -43,7 +53,10 @@ void register_deform(CLI::App& app) {
       put_path(extra, "template_file", a->templ);
     }
     put_path(extra, "guide_file", a->guide);
-    write_deform_outputs(a->out, templ, guide, r, config, extra, parse_mesh_formats(a->formats));
+    stage.run([&] {
+      write_deform_outputs(stage.path(), templ, guide, r, config, extra, parse_mesh_formats(a->formats));
+      stage.publish();
+    });
     info("deform: {}; results in {}", r.stop_reason, a->out);
   });
 }

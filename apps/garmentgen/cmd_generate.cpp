@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "deform_options.h"
 #include "format_option.h"
+#include "validators.h"
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
@@ -102,7 +103,8 @@ void register_generate(CLI::App& app) {
                   "without a shell)")
       ->excludes(m);
   cmd->add_option("--mask-timeout", a->o.mask_timeout_s, "Seconds before --mask-cmd is killed")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_flag("--sketch", a->o.sketch, "The image is a line drawing");
   cmd->add_option("--template", a->o.template_spec,
                   "Built-in template (tshirt, tank-top, dress, skirt, trousers), a mesh file, or auto")
@@ -113,14 +115,21 @@ void register_generate(CLI::App& app) {
                   "(run without a shell)")
       ->excludes(g);
   cmd->add_option("--guide-timeout", a->o.guide_timeout_s, "Seconds before --guide-cmd is killed")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--guide-thickness", a->o.guide_thickness,
-                  "Inflated guide depth/width (default: the template's)");
-  cmd->add_option("--texture-size", a->o.texture_size, "Texture atlas size in pixels (0: no texture)")
-      ->capture_default_str();
+                  "Inflated guide depth/width (default: the template's)")
+      ->check(positive_finite());
+  cmd->add_option("--texture-size", a->o.texture_size,
+                  "Texture atlas size in pixels, 16..8192 (0: no texture; default 1024 when the "
+                  "template has UVs)")
+      ->check(texture_size(true));
   cmd->add_option("--back-image", a->o.back_image, "Photo of the garment's back, framed like the front");
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");
+  cmd->add_option("--painter-timeout", a->o.painter_timeout_s, "Seconds before one --painter-cmd run is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
   cmd->add_option("--body", a->o.body,
                   "After texturing, fit this body (default, FILE.npz or a body mesh) and drape the garment on it");
@@ -133,7 +142,7 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
       ->capture_default_str()
       ->check(mesh_formats_validator());
-  cmd->add_option("--out", a->out, "Output directory")->required();
+  cmd->add_option("--out", a->out, "Output directory")->required()->check(non_empty());
   cmd->add_option("--progress-json", a->progress_json,
                   "Append machine-readable progress to this file (one JSON object per line)");
   cmd->add_option("--preview", a->preview,

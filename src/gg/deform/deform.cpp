@@ -241,6 +241,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     if (result.rollbacks >= cfg.max_rollbacks) {
       result.stop_reason = fmt::format("stopped at iteration {}: non-finite values after {} rollbacks",
                                        it, result.rollbacks);
+      result.failed_numerically = true;
       P = best_P;
       return false;
     }
@@ -287,6 +288,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
     V = deformer.solve(best_P.topRows(3 * nF), best_P.row(3 * nF));
     result.stop_reason += "; final iterate was not finite, best iterate returned";
+    result.failed_numerically = true;
   }
   progress.finish(result.history.empty() ? result.stop_reason : format_status(result.history.back()));
 
@@ -303,6 +305,10 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   t["total"] = seconds_since(t_start);
   result.timings = t;
   return result;
+}
+
+void require_numerical_success(const DeformResult& r) {
+  if (r.failed_numerically) throw SolverError(fmt::format("the deformation failed numerically ({})", r.stop_reason));
 }
 
 }  // namespace gg

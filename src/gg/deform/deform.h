@@ -39,6 +39,9 @@ struct DeformResult {
   std::string stop_reason;
   int iterations_run = 0;
   int rollbacks = 0;
+  // True when the run stopped because non-finite values came back after every rollback: V is
+  // then the best iterate, not a converged result, and commands refuse to publish it (exit 3).
+  bool failed_numerically = false;
   // What was done to the template before factoring (welding, removed faces, ...).
   std::vector<std::string> preparation;
   std::string solver;        // factorisation used by the Poisson solve
@@ -47,6 +50,10 @@ struct DeformResult {
   std::vector<double> opening_ratio;  // per opening, (area/perimeter^2) relative to the template
   nlohmann::json timings;    // seconds per phase and per loss term
 };
+
+// Throws SolverError "the deformation failed numerically (<stop reason>)" when
+// r.failed_numerically: what the commands do instead of writing a result that did not converge.
+void require_numerical_success(const DeformResult& r);
 
 // The input image for the silhouette term (`sil`): the garment mask (8-bit, > 127 inside, usually
 // downscaled) and the map from the GUIDE's frame (x, y, 1) to that mask's pixels.

@@ -1,6 +1,8 @@
 #include "gg/pipeline/generate.h"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <system_error>
 
 #include <fmt/core.h>
@@ -135,6 +137,7 @@ GuideStage make_guide(const GenerateOptions& o, const cv::Mat& mask, const TriMe
   GuideStage g;
   if (!o.guide.empty()) {
     g.mesh = read_mesh(o.guide);
+    check_has_shape(g.mesh, o.guide.string());
     g.source = "file " + o.guide.string();
     g.pixel_from_xy = fit_mesh_to_mask(g.mesh.V, mask);
   } else if (!o.guide_cmd.empty()) {
@@ -147,17 +150,26 @@ GuideStage make_guide(const GenerateOptions& o, const cv::Mat& mask, const TriMe
     info("generate: running guide program '{}'", argv.front());
     run_process_checked(argv, o.guide_timeout_s, "--guide-cmd");
     if (!fs::exists(out_file)) {
-      throw InvalidInputError(fmt::format("--guide-cmd: '{}' exited without writing {}",
-                                          argv.front(), out_file.string()));
+      throw InvalidInputError(
+          fmt::format("--guide-cmd: '{}' exited with 0 without writing its mesh ({{out}})", argv.front()));
     }
-    g.mesh = read_mesh(out_file);
+    try {
+      g.mesh = read_mesh(out_file);
+      check_has_shape(g.mesh, out_file.string());
+    } catch (const InvalidInputError& e) {
+      // Name the program, not the scratch file it wrote.
+      std::string m = e.what();
+      const std::string f = out_file.string();
+      if (m.rfind(f, 0) == 0) m = fmt::format("--guide-cmd: the mesh '{}' wrote", argv.front()) + m.substr(f.size());
+      throw InvalidInputError(m);
+    }
     g.source = "command " + argv.front();
     g.pixel_from_xy = fit_mesh_to_mask(g.mesh.V, mask);
   } else {
     const Eigen::RowVector3d ext = templ.V.colwise().maxCoeff() - templ.V.colwise().minCoeff();
     InflateOptions io;
     io.depth_to_width = o.guide_thickness > 0 ? o.guide_thickness : ext.z() / std::max(ext.x(), 1e-12);
-    InflateResult inflated = inflate_mask(mask, io);
+    InflateResult inflated = with_source(o.image.string(), [&] { return inflate_mask(mask, io); });
     g.mesh = std::move(inflated.mesh);
     g.pixel_from_xy = inflated.pixel_from_xy;
     g.source = fmt::format("silhouette inflation (depth/width {:.3f})", io.depth_to_width);
@@ -192,7 +204,11 @@ DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const
     };
   }
   DeformStage d;
-  d.result = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration);
+  d.result = with_source(o.template_spec, [&] {
+    DeformResult r = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration);
+    require_numerical_success(r);
+    return r;
+  });
   d.garment = templ;
   d.garment.V = d.result.V;
   return d;
@@ -210,7 +226,7 @@ std::optional<TextureResult> texture_garment(const GenerateOptions& o, const Tri
   }
   std::unique_ptr<Painter> painter;
   if (!o.painter_cmd.empty()) {
-    painter = std::make_unique<CommandPainter>(o.painter_cmd, scratch / "painter");
+    painter = std::make_unique<CommandPainter>(o.painter_cmd, scratch / "painter", o.painter_timeout_s);
     ti.painter = painter.get();
   }
   ti.prompt = o.prompt;
@@ -230,14 +246,29 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
   g.mask = garment_mask(o, g.image);
   stage_started("template", 0.04);
   g.templ = choose_template(o, g.mask.mask);
+  check_has_shape(g.templ.mesh, o.template_spec);
+  // --texture-size: -1 (not given) is 1024 when the template has UVs, else no texture with a
+  // warning; an explicit size for a template without UVs is refused.
+  GenerateOptions resolved = o;
+  if (!g.templ.mesh.has_uvs()) {
+    if (o.texture_size > 0) {
+      throw InvalidInputError(fmt::format(
+          "{}: the template has no UVs, so no texture can be made; give --texture-size 0 or a template with UVs",
+          o.template_spec));
+    }
+    if (o.texture_size < 0) g.warnings.push_back("the template has no UVs: no texture was made");
+    resolved.texture_size = 0;
+  } else if (o.texture_size < 0) {
+    resolved.texture_size = 1024;
+  }
   stage_started("guide", 0.08);
   g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
   stage_started("deform", 0.12);
   g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
   const TriMesh& garment = g.deformation.garment;
   const PixelFromXy& A = g.guide.pixel_from_xy;
-  if (o.texture_size > 0 && garment.has_uvs()) stage_started("texture", 0.85);
-  g.texture = texture_garment(o, garment, g.image, g.mask.mask, A, scratch);
+  if (resolved.texture_size > 0) stage_started("texture", 0.85);
+  g.texture = texture_garment(resolved, garment, g.image, g.mask.mask, A, scratch);
 
   // Stage 6: metres and the placement convention; the image camera follows the garment.
   const Eigen::RowVector3d ext = g.templ.mesh.V.colwise().maxCoeff() - g.templ.mesh.V.colwise().minCoeff();
@@ -390,14 +421,52 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
   write_text_file(dir / "report.html", report_html(report, assets));
 }
 
-nlohmann::json generate_garment(const GenerateOptions& o) {
-  if (o.out.empty()) throw InvalidInputError("generate: --out is required");
+namespace {
+
+// Everything about the options that can be known without reading an input: impossible values are
+// usage errors, missing input files bad input, all before any work starts.
+void check_options(const GenerateOptions& o) {
+  if (o.out.empty()) throw UsageError("--out: the output directory name is empty");
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
-    throw InvalidInputError("generate: give either --guide or --guide-cmd, not both");
+    throw UsageError("generate: give either --guide or --guide-cmd, not both");
   }
   if (!o.mask.empty() && !o.mask_cmd.empty()) {
-    throw InvalidInputError("generate: give either --mask or --mask-cmd, not both");
+    throw UsageError("generate: give either --mask or --mask-cmd, not both");
   }
+  const auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0.0) throw UsageError(fmt::format("{}: must be a finite number > 0, got {}", name, v));
+  };
+  positive(o.guide_timeout_s, "--guide-timeout");
+  positive(o.mask_timeout_s, "--mask-timeout");
+  positive(o.painter_timeout_s, "--painter-timeout");
+  if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
+  if (o.texture_size != -1 && o.texture_size != 0 &&
+      (o.texture_size < kMinTextureSize || o.texture_size > kMaxTextureSize)) {
+    throw UsageError(fmt::format("--texture-size: must be 0 (no texture) or {}..{}, got {}", kMinTextureSize,
+                                 kMaxTextureSize, o.texture_size));
+  }
+  const auto command = [](const std::string& cmd, const char* name, std::map<std::string, std::string> keys) {
+    if (cmd.empty()) return;
+    try {
+      substitute_placeholders(split_command(cmd), keys);
+    } catch (const InvalidInputError& e) {
+      throw UsageError(fmt::format("{}: {}", name, e.what()));
+    }
+  };
+  command(o.guide_cmd, "--guide-cmd", {{"image", ""}, {"mask", ""}, {"out", ""}});
+  command(o.mask_cmd, "--mask-cmd", {{"image", ""}, {"out", ""}});
+  command(o.painter_cmd, "--painter-cmd", {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
+  for (const fs::path& f : {o.image, o.mask, o.guide, o.back_image}) {
+    std::error_code ec;
+    if (!f.empty() && !fs::exists(f, ec)) throw IoError(fmt::format("{}: no such file", f.string()));
+  }
+}
+
+}  // namespace
+
+nlohmann::json generate_garment(const GenerateOptions& o) {
+  check_options(o);
+  // Taken before any work: a foreign --out or a concurrent run is refused at once.
   StagingDir stage(o.out);
   const GenerateResult g = stage.run([&] {
     const fs::path scratch = stage.path() / ".scratch";
