@@ -30,9 +30,4 @@ StopSignals::~StopSignals() {
 
 int StopSignals::stopped() const { return g_stop_signal; }
 
-std::string signal_name(int sig) {
-  const char* n = sigabbrev_np(sig);
-  return n ? std::string("SIG") + n : "signal " + std::to_string(sig);
-}
-
 }  // namespace gg

@@ -23,7 +23,4 @@ class StopSignals {
   std::array<struct sigaction, 3> old_{};
 };
 
-// "SIGTERM".
-std::string signal_name(int sig);
-
 }  // namespace gg

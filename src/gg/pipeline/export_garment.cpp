@@ -9,6 +9,7 @@
 #include "gg/core/errors.h"
 #include "gg/mesh/boundary_loops.h"
 #include "gg/mesh/weld.h"
+#include "gg/geometry/vertex_normals.h"
 #include "gg/texture/texel_geometry.h"
 
 namespace gg {
