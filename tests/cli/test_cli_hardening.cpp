@@ -356,7 +356,7 @@ TEST(CliHardening, CorruptInputsAndFailedRunsDoNotExitZero) {
   cv::rectangle(photo, cv::Rect(40, 30, 80, 140), cv::Scalar(40, 60, 200), cv::FILLED);
   cv::imwrite((f.d / "photo.png").string(), photo);
   const CliRun nouv = run("generate --image " + (f.d / "photo.png").string() + " --template " + (f.d / "bare.obj").string() +
-                       " --texture-size 256 --out " + (f.d / "o").string());
+                       " --texture-size 256 --quiet --out " + (f.d / "o").string());
   EXPECT_EQ(nouv.code, 3);
   expect_one_error_line(nouv, "bare.obj: the template has no UVs, so no texture can be made");
 

@@ -31,7 +31,9 @@ cv::Mat decode_png(const std::vector<unsigned char>& bytes, const std::string& s
     png_image_free(&image);
     throw InvalidInputError(fmt::format("{}: corrupt PNG ({})", source, why));
   }
-  const bool alpha = keep_alpha && (image.format & PNG_FORMAT_FLAG_ALPHA);
+  // Read alpha whenever the file has it: asking libpng to drop it would composite (with gamma
+  // conversion) instead of discarding it; the channel is dropped below when not wanted.
+  const bool alpha = (image.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   image.format = alpha ? PNG_FORMAT_BGRA : PNG_FORMAT_BGR;
   if (image.width == 0 || image.height == 0 || image.width > 1u << 20 || image.height > 1u << 20 ||
       double(image.width) * image.height > 4e8) {
@@ -44,6 +46,7 @@ cv::Mat decode_png(const std::vector<unsigned char>& bytes, const std::string& s
   const bool warned = (image.warning_or_error & PNG_IMAGE_ERROR) != 0;
   png_image_free(&image);
   if (!ok || warned) throw InvalidInputError(fmt::format("{}: corrupt PNG ({})", source, why.empty() ? "truncated" : why));
+  if (alpha && !keep_alpha) cv::cvtColor(out, out, cv::COLOR_BGRA2BGR);
   return out;
 }
 
