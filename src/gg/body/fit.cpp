@@ -13,6 +13,7 @@
 #include "gg/body/lbs.h"
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
+#include "gg/geometry/vertex_normals.h"
 
 namespace gg::body {
 namespace {
@@ -53,20 +54,6 @@ class NearestVertex {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> P_;
   std::unique_ptr<Tree> tree_;
 };
-
-MatX3d vertex_normals(const MatX3d& V, const MatX3i& F) {
-  MatX3d N = MatX3d::Zero(V.rows(), 3);
-  for (int f = 0; f < F.rows(); ++f) {
-    const Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Vector3d n = (b - a).cross(c - a);  // area weighted
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
-  }
-  for (Eigen::Index i = 0; i < N.rows(); ++i) {
-    const double l = N.row(i).norm();
-    if (l > 0) N.row(i) /= l;
-  }
-  return N;
-}
 
 struct Correspondence {
   std::vector<int> idx;  // #G nearest body vertex
