@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "texture/two_sheets.h"
 #include "gg/mesh/primitives.h"
 #include "gg/render/image_camera.h"
 #include "gg/texture/estimate_texture.h"
@@ -20,27 +21,6 @@ int max_diff(const cv::Vec3b& a, const cv::Vec3b& b) {
   return d;
 }
 
-// A front sheet at z = +0.1 and a back sheet at z = -0.1, UV halves left (front) and right (back).
-TriMesh two_sheets() {
-  const TriMesh a = make_grid(2.0, 2.0, 16, 16);
-  TriMesh m;
-  const int nv = a.num_vertices(), nf = a.num_faces();
-  m.V.resize(2 * nv, 3);
-  m.UV.resize(2 * nv, 2);
-  m.F.resize(2 * nf, 3);
-  for (int i = 0; i < nv; ++i) {
-    m.V.row(i) << a.V(i, 0), a.V(i, 1), 0.1;
-    m.V.row(nv + i) << a.V(i, 0), a.V(i, 1), -0.1;
-    m.UV.row(i) << 0.49 * a.UV(i, 0), a.UV(i, 1);
-    m.UV.row(nv + i) << 0.51 + 0.49 * a.UV(i, 0), a.UV(i, 1);
-  }
-  for (int f = 0; f < nf; ++f) {
-    m.F.row(f) = a.F.row(f);
-    m.F.row(nf + f) << a.F(f, 0) + nv, a.F(f, 2) + nv, a.F(f, 1) + nv;
-  }
-  m.FUV = m.F;
-  return m;
-}
 
 // Plain fabric with a chest print: lettering and a red disc, on the wearer's left.
 cv::Mat printed_shirt(cv::Mat* print_truth) {
@@ -91,7 +71,7 @@ TEST(BackFabric, ChestPrintIsNotMirroredOntoTheBack) {
   TextureOptions o;
   o.size = 256;
   o.view_selection = false;
-  const TextureResult r = estimate_texture(two_sheets(), img, cv::Mat(), A, {}, o);
+  const TextureResult r = estimate_texture(two_sheets(16), img, cv::Mat(), A, {}, o);
   const PrintStats s = print_stats(r.texture, truth);
   RecordProperty("back_off_fabric", std::to_string(s.back_off_fabric));
   EXPECT_GT(s.front_off_fabric, 0.6) << "the front keeps its print";
@@ -101,7 +81,7 @@ TEST(BackFabric, ChestPrintIsNotMirroredOntoTheBack) {
 
   // The old heuristic copies the print: the measure above does see it.
   o.back_without_print = false;
-  const TextureResult m = estimate_texture(two_sheets(), img, cv::Mat(), A, {}, o);
+  const TextureResult m = estimate_texture(two_sheets(16), img, cv::Mat(), A, {}, o);
   EXPECT_GT(print_stats(m.texture, truth).back_off_fabric, 0.5);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "texture/two_sheets.h"
 #include "gg/core/errors.h"
 #include "gg/io/image_io.h"
 #include "gg/mesh/primitives.h"
@@ -143,30 +144,9 @@ TEST(EstimateTexture, ViewSelectionPaintsWhatTheFrontMisses) {
   EXPECT_GT(cv::countNonZero(r.source == kTexelPaintedView), 0);
 }
 
-// Two layers: a front sheet at z = +0.1 and a back sheet at z = -0.1 with their own UV halves.
-TriMesh two_sheets() {
-  const TriMesh a = make_grid(2.0, 2.0, 8, 8);
-  TriMesh m;
-  const int nv = a.num_vertices(), nf = a.num_faces();
-  m.V.resize(2 * nv, 3);
-  m.UV.resize(2 * nv, 2);
-  m.F.resize(2 * nf, 3);
-  for (int i = 0; i < nv; ++i) {
-    m.V.row(i) << a.V(i, 0), a.V(i, 1), 0.1;
-    m.V.row(nv + i) << a.V(i, 0), a.V(i, 1), -0.1;
-    m.UV.row(i) << 0.49 * a.UV(i, 0), a.UV(i, 1);
-    m.UV.row(nv + i) << 0.51 + 0.49 * a.UV(i, 0), a.UV(i, 1);
-  }
-  for (int f = 0; f < nf; ++f) {
-    m.F.row(f) = a.F.row(f);
-    m.F.row(nf + f) << a.F(f, 0) + nv, a.F(f, 2) + nv, a.F(f, 1) + nv;
-  }
-  m.FUV = m.F;
-  return m;
-}
 
 TEST(EstimateTexture, MirroredBackAndBackImageWithDepthTest) {
-  const TriMesh m = two_sheets();
+  const TriMesh m = two_sheets(8);
   cv::Mat image(200, 200, CV_8UC3, cv::Scalar(200, 30, 30));
   image(cv::Rect(0, 0, 100, 200)).setTo(cv::Scalar(30, 30, 200));  // left half red (BGR)
   const PixelFromXy A = make_pixel_from_xy(100.0, 100.0, 100.0);
