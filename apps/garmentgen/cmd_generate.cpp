@@ -136,9 +136,9 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--template-units", a->o.template_units,
                   "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
   cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd->add_option("--garment-width", a->o.garment_width_m, "Width of the result in metres (overrides the template's size)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd->add_option("--format", a->formats, "Mesh files to write: any of obj, glb, ply, usda, comma-separated")
       ->capture_default_str()
       ->check(mesh_formats_validator());

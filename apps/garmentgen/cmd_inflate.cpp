@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "validators.h"
 #include "gg/core/log.h"
 #include "gg/guide/inflate.h"
 #include "gg/guide/load_image.h"
@@ -28,7 +29,7 @@ void register_inflate(CLI::App& app) {
   cmd->add_option("--out", a->out, "Guide mesh to write (.obj/.ply/.glb)")->required();
   cmd->add_option("--depth-to-width", a->depth_to_width,
                   "Guide depth / width (the template's ratio)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_finite());
   cmd->callback([a] {
     const GarmentImage image = load_garment_image(a->image);
     cv::Mat mask;

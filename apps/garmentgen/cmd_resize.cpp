@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "commands.h"
+#include "validators.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/io/mesh_io.h"
@@ -22,7 +23,7 @@ void register_resize(CLI::App& app) {
                 "topology; the result is its own rest shape");
   cmd->add_option("--garment", a->garment, "Garment mesh (.obj/.ply/.gltf/.glb)")->required();
   auto* scale = cmd->add_option("--scale", a->scale, "Isotropic scale factor")
-                    ->check(CLI::PositiveNumber);
+                    ->check(positive_finite());
   auto* measure = cmd->add_option(
       "--measure", a->measure,
       "Target measures in metres, e.g. chest=0.96,length=0.70 (chest, hem, length, width)");
