@@ -40,4 +40,12 @@ inline std::filesystem::path unique_temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
 }
 
+// unique_temp_path(name), emptied and created: for tests that make several folders by name.
+inline std::filesystem::path fresh_temp_dir(const std::string& name) {
+  const std::filesystem::path d = unique_temp_path(name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
 }  // namespace gg::test

@@ -1,12 +1,11 @@
-#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <fmt/core.h>
 
 #include "commands.h"
-#include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/staging_dir.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/render/pictures.h"
@@ -35,16 +34,16 @@ void register_render(CLI::App& app) {
     o.size = a->size;
     o.wireframe = a->wireframe;
     const std::vector<cv::Mat> pics = render_turntable(mesh.V, mesh.F, a->views, o);
-    const std::filesystem::path dir(a->out);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw IoError(fmt::format("{}: cannot create directory: {}", a->out, ec.message()));
+    StagingDir stage(a->out);
     std::vector<std::string> labels;
-    for (int i = 0; i < a->views; ++i) {
-      write_png(pics[i], dir / fmt::format("view_{:02d}.png", i));
-      labels.push_back(fmt::format("view {:02d}, azimuth {:.0f}", i, 360.0 * i / a->views));
-    }
-    write_png(make_contact_sheet(pics, labels), dir / "contact_sheet.png");
+    stage.run([&] {
+      for (int i = 0; i < a->views; ++i) {
+        write_png(pics[i], stage.path() / fmt::format("view_{:02d}.png", i));
+        labels.push_back(fmt::format("view {:02d}, azimuth {:.0f}", i, 360.0 * i / a->views));
+      }
+      write_png(make_contact_sheet(pics, labels), stage.path() / "contact_sheet.png");
+    });
+    stage.publish();
     info("render: {} views of {} written to {}", a->views, a->mesh, a->out);
   });
 }

@@ -13,6 +13,7 @@
 #include "gg/batch/run_batch.h"
 #include "gg/batch/summary.h"
 #include "gg/core/atomic_file.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace gg;
@@ -20,10 +21,7 @@ using namespace gg;
 namespace {
 
 fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("gg_batch_state_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return gg::test::fresh_temp_dir("gg_batch_state_" + name);
 }
 
 // The files of a finished generate result, with a report carrying the given fit section.

@@ -17,6 +17,7 @@
 #include "gg/batch/run_batch.h"
 #include "gg/core/atomic_file.h"
 #include "gg/core/process.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -24,10 +25,7 @@ using nlohmann::json;
 namespace {
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_batch_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_cli_batch_" + name);
 }
 
 const char* kFastOptions =

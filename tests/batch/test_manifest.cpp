@@ -5,6 +5,7 @@
 
 #include "gg/batch/manifest.h"
 #include "gg/core/errors.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace gg;
@@ -32,7 +33,7 @@ GenerateSchema test_schema() {
 
 struct Dir {
   fs::path p;
-  explicit Dir(const std::string& name) : p(fs::temp_directory_path() / ("gg_manifest_" + name)) {
+  explicit Dir(const std::string& name) : p(gg::test::unique_temp_path("gg_manifest_" + name)) {
     fs::remove_all(p);
     fs::create_directories(p);
     for (const char* f : {"a.png", "b.png", "c d.png"}) std::ofstream(p / f) << "x";

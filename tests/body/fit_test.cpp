@@ -13,6 +13,7 @@
 #include "gg/body/lbs.h"
 #include "gg/body/parametric_body.h"
 #include "gg/io/mesh_io.h"
+#include "test_temp_dir.h"
 
 namespace gg::body {
 namespace {
@@ -127,10 +128,10 @@ TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {
   m.V = body.body().mesh.V * 100.0;  // centimetres, inferred by the unit rule
   m.F = body.faces();
   const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("gg_fit_plain_" + std::to_string(::getpid()) + ".obj");
+      gg::test::fresh_temp_dir("gg_fit_plain") / "body.obj";
   write_mesh(m, p);
   const auto plain = load_body(p.string());
-  std::filesystem::remove(p);
+  std::filesystem::remove_all(p.parent_path());
   ASSERT_EQ(plain->kind(), "mesh");
   EXPECT_TRUE(plain->shape_names().empty());
   const Eigen::Vector3d t_true(-0.02, 0.03, 0.01);

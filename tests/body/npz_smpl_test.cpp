@@ -18,6 +18,7 @@
 #include "gg/body/npz.h"
 #include "gg/body/smpl_model.h"
 #include "gg/core/errors.h"
+#include "test_temp_dir.h"
 
 namespace gg::body {
 namespace {
@@ -195,7 +196,7 @@ std::vector<Entry> model_entries(const Synthetic& s, bool deflate) {
 }
 
 fs::path write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
-  const fs::path p = fs::temp_directory_path() / ("gg_body_test_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path p = gg::test::fresh_temp_dir("gg_body_test_" + name) / name;
   std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
                                            static_cast<std::streamsize>(bytes.size()));
   return p;
@@ -250,7 +251,7 @@ TEST(Npz, StoredAndDeflatedModelsReproduceIndependentLbs) {
   for (bool deflate : {false, true}) {
     const fs::path p = write_file(deflate ? "deflated.npz" : "stored.npz", make_zip(model_entries(s, deflate)));
     const SmplModel m = load_smpl_npz(p);
-    fs::remove(p);
+    fs::remove_all(p.parent_path());
     ASSERT_EQ(m.num_vertices(), s.nv);
     ASSERT_EQ(m.num_joints(), s.nj);
     ASSERT_EQ(m.num_betas(), s.nb);
@@ -293,18 +294,18 @@ TEST(Npz, CorruptFilesFailWithOneClearError) {
     EXPECT_NE(std::string(e.what()).find("v_template"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("bytes"), std::string::npos) << e.what();
   }
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
   // A deflated entry whose data was damaged (CRC / inflate failure).
   auto bytes = make_zip(model_entries(s, true));
   bytes[200] ^= 0x5a;
   bytes[201] ^= 0xa5;
   p = write_file("damaged.npz", bytes);
   EXPECT_THROW(load_smpl_npz(p), InvalidInputError);
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
   // Not a zip at all.
   p = write_file("text.npz", std::vector<std::uint8_t>(100, 'x'));
   EXPECT_THROW(load_smpl_npz(p), InvalidInputError);
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
   // A missing array.
   entries = model_entries(s, false);
   entries.erase(entries.begin() + 4);
@@ -315,7 +316,7 @@ TEST(Npz, CorruptFilesFailWithOneClearError) {
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("weights"), std::string::npos) << e.what();
   }
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
   // Unsupported dtype, bad magic, a face index out of range.
   auto c8 = npy({1, 2}, {2}, "<f8");
   const std::string f8 = "<f8";
@@ -332,7 +333,7 @@ TEST(Npz, CorruptFilesFailWithOneClearError) {
   entries[6] = {"f.npy", npy(rows(s2.f.cast<double>()), {static_cast<size_t>(s.f.rows()), 3}, "<i8"), false};
   p = write_file("badface.npz", make_zip(entries));
   EXPECT_THROW(load_smpl_npz(p), InvalidInputError);
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
 }
 
 }  // namespace

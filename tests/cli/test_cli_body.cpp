@@ -11,15 +11,13 @@
 
 #include "cli_runner.h"
 #include "gg/io/mesh_io.h"
+#include "test_temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_body_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_cli_body_" + name);
 }
 
 int error_lines(const std::string& out) {

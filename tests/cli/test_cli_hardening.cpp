@@ -22,16 +22,14 @@
 #include "cli/cli_runner.h"
 #include "gg/io/obj.h"
 #include "gg/mesh/primitives.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_hard_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_cli_hard_" + name);
 }
 
 std::string slurp(const fs::path& p) {
@@ -65,7 +63,7 @@ struct CliRun {
 // garmentgen with stderr captured on its own, stdout discarded; `prefix` runs it through another
 // program (e.g. setpriv). Guarded by `timeout` so that a hang fails the test instead of blocking.
 CliRun run(const std::string& args, const std::string& prefix = "") {
-  const fs::path err = fs::temp_directory_path() / ("gg_cli_hard_err_" + std::to_string(getpid()));
+  const fs::path err = gg::test::unique_temp_path("gg_cli_hard_err");
   const std::string cmd = "timeout -s KILL 120 " + prefix + " " + GG_CLI_PATH + " " + args + " >/dev/null 2>" + err.string();
   const int status = std::system(cmd.c_str());
   CliRun r;

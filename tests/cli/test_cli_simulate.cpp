@@ -14,16 +14,14 @@
 #include "gg/io/obj.h"
 #include "gg/mesh/garment_shapes.h"
 #include "gg/mesh/primitives.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_cli_sim_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_cli_sim_" + name);
 }
 
 // A 0.6 m sheet, 12 by 12 cells, 5 cm above a 0.25 m sphere, split along x = 0 into two halves

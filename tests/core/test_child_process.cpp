@@ -12,6 +12,7 @@
 #include "gg/core/atomic_file.h"
 #include "gg/core/errors.h"
 #include "gg/core/process.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace gg;
@@ -19,10 +20,7 @@ using namespace gg;
 namespace {
 
 fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("gg_child_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return gg::test::fresh_temp_dir("gg_child_" + name);
 }
 
 // True while the process exists and is not a zombie.

@@ -11,6 +11,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/core/process.h"
+#include "test_temp_dir.h"
 
 TEST(Process, SplitsLikeAShellWithoutExpanding) {
   const auto w = gg::split_command(R"(prog --a 'two words' "x \"y\"" $HOME a\ b {out})");
@@ -69,7 +70,7 @@ pid_t read_pid(const std::filesystem::path& p) {
 }
 
 std::filesystem::path pid_file(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("gg_process_" + name + "_" + std::to_string(getpid()));
+  auto p = gg::test::unique_temp_path("gg_process_" + name);
   std::filesystem::remove(p);
   return p;
 }

@@ -16,16 +16,14 @@
 
 #include "gg/core/errors.h"
 #include "gg/core/staging_dir.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_staging_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_staging_" + name);
 }
 
 void put(const fs::path& p, const std::string& text) {

@@ -7,21 +7,22 @@
 
 #include "gg/core/errors.h"
 #include "gg/deform/deform_config.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string load_error(const std::string& json) {
-  const fs::path p = fs::temp_directory_path() / ("gg_config_" + std::to_string(getpid()) + ".json");
+  const fs::path p = gg::test::fresh_temp_dir("gg_config") / "config.json";
   std::ofstream(p) << json;
   try {
     gg::load_deform_config(p);
   } catch (const gg::InvalidInputError& e) {
-    fs::remove(p);
+    fs::remove_all(p.parent_path());
     return e.what();
   }
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
   return "";
 }
 
@@ -51,7 +52,7 @@ TEST(DeformConfig, ValuesThatDoNotFitTheirTypeAreRefused) {
 }
 
 TEST(DeformConfig, ExactValuesAreAccepted) {
-  const fs::path p = fs::temp_directory_path() / ("gg_config_ok_" + std::to_string(getpid()) + ".json");
+  const fs::path p = gg::test::fresh_temp_dir("gg_config_ok") / "config.json";
   std::ofstream(p) << R"({"iterations": 40.0, "seed": 18446744073709551615, "learning_rate": 0.01,
                           "weights": {"cd": 3}, "nested_ok": null})";
   EXPECT_THROW(gg::load_deform_config(p), gg::InvalidInputError);  // unknown key
@@ -61,5 +62,44 @@ TEST(DeformConfig, ExactValuesAreAccepted) {
   EXPECT_EQ(c.iterations, 40);
   EXPECT_EQ(c.seed, 18446744073709551615ull);
   EXPECT_DOUBLE_EQ(c.weight("cd"), 3.0);
-  fs::remove(p);
+  fs::remove_all(p.parent_path());
+}
+
+// Every key to_json writes is read back by deform_config_from_json: a config with every value
+// changed from its default survives JSON -> config -> JSON unchanged, and a file that sets one key
+// changes that key only.
+TEST(DeformConfig, EveryKeyRoundTripsThroughJson) {
+  const nlohmann::json defaults = gg::to_json(gg::DeformConfig{});
+  nlohmann::json changed = defaults;
+  int n = 0;
+  for (auto& [key, value] : changed.items()) {
+    if (value.is_boolean()) {
+      value = !value.get<bool>();
+    } else if (value.is_number_unsigned() || value.is_number_integer()) {
+      value = value.get<std::int64_t>() + 3;
+    } else if (value.is_number_float()) {
+      // Stay inside every documented range (factors in (0, 1), rates and weights positive).
+      value = value.get<double>() * 0.75;
+    } else if (value.is_object()) {
+      for (auto& [name, w] : value.items()) w = w.get<double>() + 0.5;
+    } else {
+      ADD_FAILURE() << "key '" << key << "' has a type this test does not change: " << value.dump();
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+  const gg::DeformConfig c = gg::deform_config_from_json(changed, "changed.json");
+  EXPECT_EQ(gg::to_json(c), changed);
+  EXPECT_NE(gg::to_json(c), defaults);
+
+  for (const auto& [key, value] : changed.items()) {
+    const gg::DeformConfig one = gg::deform_config_from_json(nlohmann::json{{key, value}}, "one.json");
+    nlohmann::json expected = defaults;
+    if (value.is_object()) {
+      for (const auto& [name, w] : value.items()) expected[key][name] = w;
+    } else {
+      expected[key] = value;
+    }
+    EXPECT_EQ(gg::to_json(one), expected) << key;
+  }
 }

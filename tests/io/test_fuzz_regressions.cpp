@@ -13,6 +13,7 @@
 #include "gg/io/gltf.h"
 #include "gg/io/obj.h"
 #include "gg/io/ply.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -59,7 +60,7 @@ TEST(FuzzRegressions, PlyReaderNeverCrashes) {
 // The glTF reader reads files (a .gltf names its buffers): each input is written to a private
 // folder, as the fuzzer does.
 TEST(FuzzRegressions, GltfReaderNeverCrashes) {
-  const fs::path dir = fs::temp_directory_path() / ("gg_fuzz_replay_" + std::to_string(getpid()));
+  const fs::path dir = gg::test::unique_temp_path("gg_fuzz_replay");
   fs::create_directories(dir);
   std::ofstream(dir / "buffer.bin", std::ios::binary) << std::string(64, '\1');
   const int n = feed_all("gltf", [&](const std::string& b, const std::string&) {

@@ -16,16 +16,14 @@
 #include "gg/mesh/primitives.h"
 #include "gg/pipeline/export_garment.h"
 #include "gg/pipeline/garment_files.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_export_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_export_" + name);
 }
 
 gg::MatX3d random_points(int n, double scale) {

@@ -15,16 +15,14 @@
 #include "gg/mesh/primitives.h"
 #include "gg/pipeline/report_html.h"
 #include "gg/pipeline/web_viewer.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_report_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_report_" + name);
 }
 
 std::string slurp(const fs::path& p) {

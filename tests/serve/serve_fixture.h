@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gg/serve/studio_server.h"
+#include "test_temp_dir.h"
 
 #include <httplib.h>
 
@@ -23,10 +24,7 @@ namespace gg_test {
 namespace fs = std::filesystem;
 
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gg_serve_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return gg::test::fresh_temp_dir("gg_serve_" + name);
 }
 
 class RunningServer {

@@ -11,6 +11,7 @@
 #include "gg/serve/safe_name.h"
 #include "gg/serve/sniff_type.h"
 #include "gg/serve/studio_server.h"
+#include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace gg::serve;
@@ -52,7 +53,7 @@ TEST(ServeNames, OutputNames) {
 }
 
 TEST(ServeNames, ResolveInsideRefusesLinksOut) {
-  const fs::path d = fs::temp_directory_path() / "gg_serve_resolve";
+  const fs::path d = gg::test::unique_temp_path("gg_serve_resolve");
   fs::remove_all(d);
   fs::create_directories(d / "root");
   std::ofstream(d / "root" / "in.txt") << "in";

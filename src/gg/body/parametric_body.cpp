@@ -182,24 +182,22 @@ int BodyImplicit::num_parts() const {
   return 1 + static_cast<int>(segments_.size() + ellipsoids_.size());
 }
 
-double BodyImplicit::part_value(int part, const Vector3d& p) const {
-  if (part == 0) {  // torso loft
-    double yc = p.y(), w = 0, cap = 1;
-    if (p.y() < ly_.front()) {
-      yc = ly_.front();
-      w = p.y() - yc;
-      cap = cap_bot_;
-    } else if (p.y() > ly_.back()) {
-      yc = ly_.back();
-      w = p.y() - yc;
-      cap = cap_top_;
-    }
-    const double a = pchip(ly_, la_, yc), b = pchip(ly_, lb_, yc), zc = pchip(ly_, lz_, yc);
-    const double x = p.x() / a, z = (p.z() - zc) / b, ww = w / cap;
-    return (std::sqrt(x * x + z * z + ww * ww) - 1) * std::min(a, b);
+BodyImplicit::LocalCoord BodyImplicit::part_coord(int part, const Vector3d& p) const {
+  LocalCoord out;
+  if (part == 0) {  // torso loft: (knot index + fraction, x / a, (z - zc) / b, cap offset / cap)
+    const double yc = std::clamp(p.y(), ly_.front(), ly_.back());
+    const double w = p.y() - yc;
+    const double cap = w < 0 ? cap_bot_ : cap_top_;
+    int i = 0;
+    while (i + 2 < static_cast<int>(ly_.size()) && yc > ly_[i + 1]) ++i;
+    const double phi = (yc - ly_[i]) / (ly_[i + 1] - ly_[i]);
+    const double a = pchip(ly_, la_, yc), b = pchip(ly_, lb_, yc);
+    out.c = {i + phi, p.x() / a, (p.z() - pchip(ly_, lz_, yc)) / b, w / cap};
+    out.scale = std::min(a, b);
+    return out;
   }
   const int si = part - 1;
-  if (si < static_cast<int>(segments_.size())) {
+  if (si < static_cast<int>(segments_.size())) {  // limb: (t along the axis, e1, e2, cap offset)
     const Segment& sg = segments_[si];
     const SegFrame fr = frame_of(sg);
     const Vector3d d = p - sg.a;
@@ -207,13 +205,20 @@ double BodyImplicit::part_value(int part, const Vector3d& p) const {
     const Vector3d q = d - t * fr.L * fr.u;
     const double r1 = sg.r1a + t * (sg.r1b - sg.r1a), r2 = sg.r2a + t * (sg.r2b - sg.r2a);
     const double w = q.dot(fr.u);
-    const double cap = w < 0 ? sg.cap_a : sg.cap_b;
-    const double x = q.dot(fr.e1) / r1, y = q.dot(fr.e2) / r2, ww = w / cap;
-    return (std::sqrt(x * x + y * y + ww * ww) - 1) * std::min(r1, r2);
+    out.c = {t, q.dot(fr.e1) / r1, q.dot(fr.e2) / r2, w / (w < 0 ? sg.cap_a : sg.cap_b)};
+    out.scale = std::min(r1, r2);
+    return out;
   }
-  const Ellipsoid& el = ellipsoids_[si - segments_.size()];
+  const Ellipsoid& el = ellipsoids_[si - segments_.size()];  // ellipsoid: (0, x, y, z) / radii
   const Vector3d q = (p - el.c).cwiseQuotient(el.r);
-  return (q.norm() - 1) * el.r.minCoeff();
+  out.c = {0.0, q.x(), q.y(), q.z()};
+  out.scale = el.r.minCoeff();
+  return out;
+}
+
+double BodyImplicit::part_value(int part, const Vector3d& p) const {
+  const LocalCoord l = part_coord(part, p);
+  return (std::sqrt(l.c[1] * l.c[1] + l.c[2] * l.c[2] + l.c[3] * l.c[3]) - 1) * l.scale;
 }
 
 double BodyImplicit::operator()(const Vector3d& p) const {
@@ -243,35 +248,7 @@ PartCoord BodyImplicit::locate(const Vector3d& p) const {
       best = i;
     }
   }
-  PartCoord c;
-  c.part = best;
-  if (best == 0) {
-    double yc = std::clamp(p.y(), ly_.front(), ly_.back());
-    const double w = p.y() - yc;
-    const double cap = w < 0 ? cap_bot_ : cap_top_;
-    int i = 0;
-    while (i + 2 < static_cast<int>(ly_.size()) && yc > ly_[i + 1]) ++i;
-    const double phi = (yc - ly_[i]) / (ly_[i + 1] - ly_[i]);
-    c.c = {i + phi, p.x() / pchip(ly_, la_, yc), (p.z() - pchip(ly_, lz_, yc)) / pchip(ly_, lb_, yc),
-           w / cap};
-    return c;
-  }
-  const int si = best - 1;
-  if (si < static_cast<int>(segments_.size())) {
-    const Segment& sg = segments_[si];
-    const SegFrame fr = frame_of(sg);
-    const Vector3d d = p - sg.a;
-    const double t = std::clamp(d.dot(fr.u) / fr.L, 0.0, 1.0);
-    const Vector3d q = d - t * fr.L * fr.u;
-    const double r1 = sg.r1a + t * (sg.r1b - sg.r1a), r2 = sg.r2a + t * (sg.r2b - sg.r2a);
-    const double w = q.dot(fr.u);
-    c.c = {t, q.dot(fr.e1) / r1, q.dot(fr.e2) / r2, w / (w < 0 ? sg.cap_a : sg.cap_b)};
-    return c;
-  }
-  const Ellipsoid& el = ellipsoids_[si - segments_.size()];
-  const Vector3d q = (p - el.c).cwiseQuotient(el.r);
-  c.c = {0.0, q.x(), q.y(), q.z()};
-  return c;
+  return {best, part_coord(best, p).c};
 }
 
 Vector3d BodyImplicit::place(const PartCoord& c) const {

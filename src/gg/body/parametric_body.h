@@ -69,6 +69,14 @@ class BodyImplicit {
 
  private:
   void build();
+  // A point in one part's own normalised coordinates (the PartCoord layout; the part's surface is
+  // where the last three have unit norm) and the part's smallest radius, which turns that norm
+  // into an approximate distance.
+  struct LocalCoord {
+    std::array<double, 4> c{};
+    double scale = 1.0;
+  };
+  LocalCoord part_coord(int part, const Eigen::Vector3d& p) const;
   double part_value(int part, const Eigen::Vector3d& p) const;
 
   BodyShape shape_;
