@@ -77,6 +77,11 @@ int open_regular(const std::filesystem::path& path) {
 
 void check_regular_file(const std::filesystem::path& path) { close(open_regular(path)); }
 
+std::vector<unsigned char> read_binary_file(const std::filesystem::path& path) {
+  const std::string text = read_text_file(path);
+  return std::vector<unsigned char>(text.begin(), text.end());
+}
+
 std::string read_text_file(const std::filesystem::path& path) {
   const int fd = open_regular(path);
   std::string text;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace gg {
 
@@ -23,6 +24,8 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
 // file", "is a directory", "permission denied", "not a regular file" (a FIFO or a device is never
 // opened for reading, so it cannot make garmentgen wait forever).
 std::string read_text_file(const std::filesystem::path& path);
+// The same, as bytes (images and other binary inputs).
+std::vector<unsigned char> read_binary_file(const std::filesystem::path& path);
 
 // Throws the IoError read_text_file would throw unless `path` is a readable regular file (for
 // readers that open files through a library).

@@ -29,11 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<unsigned char> read_bytes(const fs::path& path) {
-  const std::string text = read_text_file(path);  // truthful errors; FIFOs are never opened
-  return std::vector<unsigned char>(text.begin(), text.end());
-}
-
 void check_dimensions(const fs::path& path, double w, double h, const char* what) {
   if (w * h > kMaxImagePixels) {
     throw InvalidInputError(fmt::format(
@@ -106,7 +101,7 @@ bool header_size(const std::vector<unsigned char>& b, double* w, double* h) {
 }  // namespace
 
 GarmentImage load_garment_image(const fs::path& path) {
-  const std::vector<unsigned char> bytes = read_bytes(path);
+  const std::vector<unsigned char> bytes = read_binary_file(path);
   if (bytes.empty()) {
     throw InvalidInputError(fmt::format("{}: not an image (the file is empty)", path.string()));
   }

@@ -16,15 +16,6 @@
 namespace gg {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<unsigned char> read_bytes(const fs::path& path) {
-  const std::string text = read_text_file(path);  // truthful errors; FIFOs are never opened
-  return std::vector<unsigned char>(text.begin(), text.end());
-}
-
-}  // namespace
-
 cv::Mat to_8bit(const cv::Mat& img) {
   if (img.depth() == CV_8U) return img;
   cv::Mat out;
@@ -39,11 +30,11 @@ cv::Mat to_8bit(const cv::Mat& img) {
 }
 
 cv::Mat read_image(const fs::path& path) {
-  return decode_image_strict(read_bytes(path), path.string(), false);
+  return decode_image_strict(read_binary_file(path), path.string(), false);
 }
 
 cv::Mat read_image_rgba(const fs::path& path) {
-  cv::Mat img = decode_image_strict(read_bytes(path), path.string(), true);
+  cv::Mat img = decode_image_strict(read_binary_file(path), path.string(), true);
   if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2BGRA);
   return img;
 }
