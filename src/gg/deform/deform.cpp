@@ -149,7 +149,7 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     objective.add(std::make_unique<SilhouetteTerm>(F, ropts, silhouette->camera, silhouette->mask));
   }
   objective.add(std::make_unique<JacobianIdentityLoss>(deformer.areas()));
-  objective.add(std::make_unique<ConformalLoss>(V0, F, deformer.areas()));
+  objective.add(std::make_unique<ConformalLoss>(V0, F, deformer.areas(), cfg.conf_rest_every));
   return objective;
 }
 

@@ -100,6 +100,7 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "seed") read_field(j, "seed", c.seed, source);
     else if (key == "cd_decay_start") read_field(j, "cd_decay_start", c.cd_decay_start, source);
     else if (key == "cd_decay_final") read_field(j, "cd_decay_final", c.cd_decay_final, source);
+    else if (key == "conf_rest_every") read_field(j, "conf_rest_every", c.conf_rest_every, source);
     else if (key == "protect_openings") read_field(j, "protect_openings", c.protect_openings, source);
     else if (key == "views") read_field(j, "views", c.views, source);
     else if (key == "view_size") read_field(j, "view_size", c.view_size, source);
@@ -125,6 +126,8 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: need views >= 1 and view_size >= 16", source));
   if (c.cd_decay_start < 0 || !(c.cd_decay_final >= 0.0))
     throw InvalidInputError(fmt::format("{}: need cd_decay_start >= 0 and cd_decay_final >= 0", source));
+  if (c.conf_rest_every < 0)
+    throw InvalidInputError(fmt::format("{}: conf_rest_every must be >= 0", source));
   if (!(c.rollback_lr_factor > 0.0 && c.rollback_lr_factor < 1.0) || c.max_rollbacks < 0)
     throw InvalidInputError(fmt::format("{}: need 0 < rollback_lr_factor < 1 and max_rollbacks >= 0", source));
   return c;
@@ -140,6 +143,7 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["weights"] = c.weights;
   j["cd_decay_start"] = c.cd_decay_start;
   j["cd_decay_final"] = c.cd_decay_final;
+  j["conf_rest_every"] = c.conf_rest_every;
   j["protect_openings"] = c.protect_openings;
   j["views"] = c.views;
   j["view_size"] = c.view_size;

@@ -33,6 +33,10 @@ struct DeformConfig {
   int cd_decay_start = 500;
   double cd_decay_final = 0.25;
 
+  // The conformal term's rest shape: 0 keeps the template's; K > 0 re-linearises it around the
+  // current shape every K iterations (losses/conformal_loss.h).
+  int conf_rest_every = 0;
+
   // Skip guide samples whose nearest mesh point lies on a face touching an opening's rim (they
   // belong to the guide's caps over neck, sleeves and hem).
   bool protect_openings = true;

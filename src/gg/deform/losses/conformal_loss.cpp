@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 
@@ -71,13 +72,41 @@ double conformal_loss(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::R
   return e / total;
 }
 
+Eigen::MatrixXd rest_bases(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                           const Eigen::Ref<const Eigen::MatrixXd>& bases) {
+  if (J.rows() != bases.rows() || J.cols() != 3 || bases.cols() != 2 || J.rows() % 3 != 0) {
+    throw InvalidInputError(fmt::format("rest_bases: J is {} by {} and the bases {} by {}", J.rows(),
+                                        J.cols(), bases.rows(), bases.cols()));
+  }
+  Eigen::MatrixXd out = bases;
+  for (Eigen::Index f = 0; f < J.rows() / 3; ++f) {
+    const Eigen::Matrix<double, 3, 2> B = bases.block<3, 2>(3 * f, 0);
+    const Eigen::Matrix<double, 3, 2> M = J.block<3, 3>(3 * f, 0).transpose() * B;
+    const Eigen::Matrix2d C = M.transpose() * M;
+    if (!(C.determinant() > kMinDet)) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+    const Eigen::Matrix2d inv_sqrt =
+        es.eigenvectors() * es.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    out.block<3, 2>(3 * f, 0) = B * inv_sqrt;
+  }
+  return out;
+}
+
 ConformalLoss::ConformalLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
-                             Eigen::VectorXd face_areas)
+                             Eigen::VectorXd face_areas, int rest_every)
     : WeightedLossTerm("conf", LossDomain::kJacobians),
       bases_(face_tangent_bases(V0, F)),
-      areas_(std::move(face_areas)) {}
+      areas_(std::move(face_areas)),
+      rest_every_(rest_every) {
+  if (rest_every < 0) throw InvalidInputError("conf: the rest-shape interval must be >= 0");
+}
 
 double ConformalLoss::unweighted(const LossState& state, MatX3d* grad, LossLog&) {
+  if (rest_every_ > 0 && state.iteration > 0 && state.iteration % rest_every_ == 0 &&
+      state.iteration > rest_iteration_ && state.J.size() > 0) {
+    bases_ = rest_bases(state.J, bases_);
+    rest_iteration_ = state.iteration;
+  }
   const double e = conformal_loss(state.J, bases_, areas_, grad ? &g_ : nullptr);
   if (grad) *grad = g_;
   return e;

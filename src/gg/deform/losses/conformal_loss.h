@@ -30,12 +30,24 @@ double conformal_loss(const Eigen::Ref<const Eigen::MatrixXd>& J,
                       const Eigen::Ref<const Eigen::MatrixXd>& bases,
                       const Eigen::Ref<const Eigen::VectorXd>& face_areas, Eigen::MatrixXd* grad);
 
+// Re-linearises the energy around the shape of J: returns bases B'_f = B_f (M_fᵀ M_f)^(-1/2),
+// M_f = J_fᵀ B_f, so that conformal_loss(J, B', ...) = 0 and measures distortion relative to the
+// faces as they are in J (the MIPS energy of the map from that shape to the new one). Collapsed
+// faces (det(M_fᵀ M_f) <= 1e-14) keep their basis.
+Eigen::MatrixXd rest_bases(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                           const Eigen::Ref<const Eigen::MatrixXd>& bases);
+
 // The same as a LossTerm named "conf" over the Jacobians, with the template's tangent bases and
-// face areas fixed at construction.
+// face areas fixed at construction. With rest_every = K > 0 the rest shape follows the run: at
+// the first evaluation of every iteration that is a positive multiple of K the bases are
+// re-linearised around that evaluation's J (rest_bases), so the term resists fast shearing but
+// lets a long stretch spread over the whole garment instead of piling up in a few rings.
 class ConformalLoss : public WeightedLossTerm {
  public:
   ConformalLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
-                Eigen::VectorXd face_areas);
+                Eigen::VectorXd face_areas, int rest_every = 0);
+  // Iterations at which the rest shape was last updated (-1: never, the template).
+  int rest_iteration() const { return rest_iteration_; }
 
  protected:
   double unweighted(const LossState& state, MatX3d* grad, LossLog& log) override;
@@ -44,6 +56,8 @@ class ConformalLoss : public WeightedLossTerm {
   Eigen::MatrixXd bases_;
   Eigen::VectorXd areas_;
   Eigen::MatrixXd g_;
+  int rest_every_ = 0;
+  int rest_iteration_ = -1;
 };
 
 }  // namespace gg
