@@ -20,6 +20,7 @@ using gg::MatX3d;
 using gg::MatX3i;
 using gg::sim::ClothParams;
 using gg::sim::ClothSolver;
+using gg::sim::FrameStats;
 
 // Kinetic + gravitational energy of the solver's state (J). The membrane is nearly inextensible
 // at the default compliance (its strain energy at the nominal stiffness is not what one constraint
@@ -176,6 +177,63 @@ TEST(ClothSolver, GrabbedVertexFollowsTheTargetAndReleases) {
   solver.step(1.0 / 24);
   EXPECT_LT(solver.positions()(0, 1), 0.3);  // falls again
   EXPECT_THROW(solver.grab(100000, target), gg::InvalidInputError);
+}
+
+TEST(ClothSolver, ClothStartingInsideASphereComesOutWithoutOverstretching) {
+  // A sheet through the upper part of a sphere: its centre starts 10 cm deep inside (as a
+  // garment can after fitting). The body push must not tear the edges at the rim of the
+  // penetration: the strain limit still holds afterwards and no vertex stays inside.
+  const gg::TriMesh sphere = gg::make_icosphere(0.3, 3);
+  const gg::TriMesh sheet = gg::sim::test::horizontal_sheet(1.0, 24, 0.2);
+  ClothParams params;
+  params.sdf_cell = 0.01;
+  ClothSolver solver(sheet.V, sheet.F, params);
+  solver.set_body(sphere.V, sphere.F);
+  ASSERT_GT(solver.measure().penetrating, 0);
+  gg::sim::FrameStats last;
+  double worst = 0;
+  for (int frame = 0; frame < 48; ++frame) {
+    last = solver.step(1.0 / 24);
+    worst = std::max(worst, last.max_strain);
+  }
+  const MatX3d& X = solver.positions();
+  ASSERT_TRUE(X.allFinite());
+  int inside = 0;
+  for (int i = 0; i < X.rows(); ++i) {
+    if (gg::sim::signed_distance_brute_force(sphere.V, sphere.F, X.row(i).transpose()) < 0) ++inside;
+  }
+  EXPECT_EQ(inside, 0);
+  EXPECT_EQ(last.penetrating, 0);
+  EXPECT_LE(last.max_strain, 0.15);
+  EXPECT_LE(worst, 0.15) << "max strain over all frames";
+  EXPECT_LT(last.mean_strain, 0.03);
+}
+
+// A long strip (1.5 cm edges) dropped across a bar and hanging 0.6 m down on each side: all of
+// its weight hangs from the few vertices in contact with the bar, as a garment hangs from the
+// shoulders. With one constraint pass per substep the edges over the bar end far past the strain
+// limit; the solver must keep them within it and the strip's mean strain small.
+FrameStats towel_over_bar(const ClothParams& params, int frames) {
+  const gg::TriMesh strip = gg::make_grid(0.15, 1.2, 10, 80);
+  MatX3d V(strip.V.rows(), 3);
+  for (int i = 0; i < V.rows(); ++i) V.row(i) << strip.V(i, 0), 0.03, -strip.V(i, 1);
+  const gg::TriMesh bar = gg::sim::test::box_mesh({-0.3, -0.02, -0.02}, {0.3, 0.02, 0.02});
+  ClothSolver solver(V, strip.F, params);
+  solver.set_body(bar.V, bar.F);
+  FrameStats last;
+  for (int f = 0; f < frames; ++f) last = solver.step(1.0 / 24);
+  EXPECT_TRUE(solver.positions().allFinite());
+  EXPECT_LT(solver.positions().col(1).minCoeff(), -0.4) << "the ends hang down";
+  return last;
+}
+
+TEST(ClothSolver, StripHangingOverABarStaysWithinTheStrainLimit) {
+  ClothParams params;
+  params.sdf_cell = 0.005;
+  const FrameStats s = towel_over_bar(params, 72);
+  EXPECT_EQ(s.penetrating, 0);
+  EXPECT_LE(s.max_strain, params.stretch_limit + 0.02);
+  EXPECT_LT(s.mean_strain, 0.015);
 }
 
 TEST(ClothSolver, DeterministicForAThreadCountAndAcrossThem) {

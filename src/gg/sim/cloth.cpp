@@ -98,13 +98,17 @@ struct ClothSolver::Impl {
   int rebuild_interval = 1;
   // Spatial hash scratch.
   std::vector<int> cell_start, cell_entries;
+  Eigen::VectorXd lambda_stretch;  // XPBD multipliers of the stretch constraints, this substep
 
   void substep(double dt, int s, int substeps, const Vec3& grab_from);
   void solve_stretch(double dt);
   void solve_bending(double dt);
   void solve_stretch_limit();
+  double project_edge(int i, int j, const Vec3& d, double c, double alpha, double acc);
   void solve_self_collision();
   void solve_body_collision();
+  void project_body();
+  double max_resolve_step() const;
   void rebuild_self_pairs(double radius);
 };
 
@@ -117,11 +121,12 @@ ClothSolver::ClothSolver(const MatX3d& V, const MatX3i& F, const ClothParams& pa
     throw InvalidInputError("cloth mesh faces reference missing vertices");
   }
   if (!(params.density > 0) || !(params.stretch_compliance >= 0) ||
-      !(params.bend_compliance >= 0) || params.substeps < 1 || !(params.thickness >= 0) ||
+      !(params.bend_compliance >= 0) || params.substeps < 1 || params.stretch_iterations < 1 ||
+      params.limit_iterations < 0 || !(params.thickness >= 0) ||
       !(params.friction >= 0) || !(params.air_damping >= 0) || !(params.sdf_cell > 0) || !params.gravity.allFinite()) {
     throw InvalidInputError(
         "cloth parameters: density must be > 0; compliances, thickness, friction and damping >= 0; "
-        "substeps >= 1");
+        "substeps and stretch iterations >= 1, limit iterations >= 0");
   }
   m.params = params;
   m.rest = V;
@@ -134,6 +139,7 @@ ClothSolver::ClothSolver(const MatX3d& V, const MatX3i& F, const ClothParams& pa
   m.pinned.assign(V.rows(), 0);
   const int ne = static_cast<int>(m.model.E.rows()), nh = static_cast<int>(m.model.H.rows());
   m.stretch_alpha.resize(ne);
+  m.lambda_stretch.setZero(ne);
   for (int e = 0; e < ne; ++e) {
     const double a = m.model.edge_area(e), l0 = m.model.rest_length(e);
     m.stretch_alpha(e) = a > 0 ? params.stretch_compliance * l0 * l0 / a : 0.0;
@@ -256,11 +262,25 @@ void ClothSolver::Impl::substep(double dt, int s, int substeps, const Vec3& grab
   if (grabbed >= 0) {
     x.row(grabbed) = (grab_from + (grab_target - grab_from) * double(s + 1) / substeps).transpose();
   }
-  solve_stretch(dt);
+  // Stretch: several XPBD passes with accumulated multipliers (one pass leaves the edges a
+  // garment hangs from far from converged: their error grows with the length of the hanging
+  // chain times g dt^2).
+  lambda_stretch.setZero();
+  for (int k = 0; k < params.stretch_iterations; ++k) solve_stretch(dt);
   solve_bending(dt);
   if (params.stretch_limit >= 0) solve_stretch_limit();
   if (params.self_collision) solve_self_collision();
-  if (!body.empty()) solve_body_collision();
+  if (!body.empty()) {
+    solve_body_collision();
+    // The body push undoes part of what the strain limit did where the garment hangs on the body
+    // (shoulders): alternate limit passes and plain body projections so both end satisfied.
+    if (params.stretch_limit >= 0) {
+      for (int k = 0; k < params.limit_iterations; ++k) {
+        solve_stretch_limit();
+        project_body();
+      }
+    }
+  }
   const double inv_dt = 1.0 / dt;
   parallel_for(nv, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) v.row(i) = (x.row(i) - p.row(i)) * inv_dt;
@@ -275,17 +295,29 @@ void ClothSolver::Impl::solve_stretch(double dt) {
   for_each_colored(edge_colors, [&](int e) {
     const int i = model.E(e, 0), j = model.E(e, 1);
     const double wi = inv_mass(i), wj = inv_mass(j);
+    if (wi + wj <= 0) return;
     const double alpha = stretch_alpha(e) * inv_dt2;
-    const double wsum = wi + wj + alpha;
-    if (wsum <= 0) return;
     Vec3 d = x.row(j) - x.row(i);
     const double l = d.norm();
     if (l <= 0) return;
     d /= l;
-    const double dl = -(l - model.rest_length(e)) / wsum;
-    x.row(i) -= (wi * dl) * d.transpose();
-    x.row(j) += (wj * dl) * d.transpose();
+    const double c = l - model.rest_length(e);
+    lambda_stretch(e) += project_edge(i, j, d, c, alpha, lambda_stretch(e));
   });
+}
+
+// One distance-constraint projection of edge (i, j): d the unit vector from i to j, c = l - target,
+// alpha the constraint's compliance / dt^2, acc the multiplier accumulated so far this substep
+// (XPBD). Returns the multiplier increment (positive: the edge was shortened).
+double ClothSolver::Impl::project_edge(int i, int j, const Vec3& d, double c, double alpha,
+                                       double acc) {
+  const double wi = inv_mass(i), wj = inv_mass(j);
+  const double denom = wi + wj + alpha;
+  if (!(denom > 0)) return 0.0;
+  const double lambda = (c - alpha * acc) / denom;
+  x.row(i) += (wi * lambda) * d.transpose();
+  x.row(j) -= (wj * lambda) * d.transpose();
+  return lambda;
 }
 
 void ClothSolver::Impl::solve_stretch_limit() {
@@ -298,9 +330,7 @@ void ClothSolver::Impl::solve_stretch_limit() {
     const double l = d.norm(), lmax = limit * model.rest_length(e);
     if (l <= lmax) return;
     d /= l;
-    const double dl = -(l - lmax) / (wi + wj);
-    x.row(i) -= (wi * dl) * d.transpose();
-    x.row(j) += (wj * dl) * d.transpose();
+    project_edge(i, j, d, l - lmax, 0.0, 0.0);
   });
 }
 
@@ -411,9 +441,42 @@ void ClothSolver::Impl::solve_self_collision() {
   }
 }
 
+// Vertices that start a substep inside the body (initial penetrations, e.g. where a fitted body
+// still crosses the garment) are moved out by at most this much per substep, so that the strain
+// limit can bring their neighbours along; the move is applied to the substep's start position
+// too, so it adds no velocity.
+double ClothSolver::Impl::max_resolve_step() const {
+  return std::max(0.25 * model.median_edge_length, 1e-4);
+}
+
+// Pushes vertices closer to the body than the collision thickness out along the distance
+// gradient (no friction, no continuous test: used between strain-limit passes); out of the body
+// by at most max_resolve_step().
+void ClothSolver::Impl::project_body() {
+  const double th = params.thickness, cap = max_resolve_step();
+  parallel_for(x.rows(), [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (inv_mass(i) == 0) continue;
+      Vec3 q = x.row(i).transpose();
+      Vec3 n;
+      const double d = body.distance(q, &n);
+      if (d >= th) continue;
+      const double nl = n.norm();
+      if (!(nl > 0)) continue;
+      n /= nl;
+      double pen = th - d;
+      if (d < 0 && pen > cap) pen = cap;
+      const Vec3 push = pen * n;
+      x.row(i) += push.transpose();
+      if (d < 0) p.row(i) += push.transpose();
+    }
+  });
+}
+
 void ClothSolver::Impl::solve_body_collision() {
   const double th = params.thickness, mu = params.friction;
   const double min_step = 0.25 * body.cell_size();
+  const double cap = max_resolve_step();
   parallel_for(x.rows(), [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       if (inv_mass(i) == 0) continue;
@@ -444,7 +507,15 @@ void ClothSolver::Impl::solve_body_collision() {
         const double nl = n.norm();
         if (nl > 0) {
           n /= nl;
-          const double pen = th - d;
+          double pen = th - d;
+          if (ds < 0) {
+            // Started inside: resolve gradually and without adding velocity.
+            pen = std::min(pen, cap);
+            q += pen * n;
+            x.row(i) = q.transpose();
+            p.row(i) += (pen * n).transpose();
+            continue;
+          }
           q += pen * n;
           // Coulomb friction on this substep's tangential motion.
           const Vec3 disp = q - start;

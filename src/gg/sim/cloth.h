@@ -33,6 +33,12 @@ struct ClothParams {
   // shape; <= 0: half the median rest edge length.
   double self_thickness = 0;
   int substeps = 20;  // per frame
+  // XPBD stretch passes per substep (multipliers accumulated over the passes). One pass leaves a
+  // hanging garment visibly stretched where it hangs from (error ~ chain length * g dt^2).
+  int stretch_iterations = 4;
+  // Rounds of (strain limit, body projection) after the collision pass of each substep, so the
+  // limit also holds where the body pushes the cloth (a garment hanging on the shoulders).
+  int limit_iterations = 3;
   // m, cell size of the body's signed-distance grid (trilinear; parts thinner than about a cell
   // are blurred).
   double sdf_cell = 0.008;
