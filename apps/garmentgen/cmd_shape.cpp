@@ -21,6 +21,7 @@ void register_shape(CLI::App& app) {
       {"trousers", [](double e) { return make_trousers_mesh({.edge_length = e}); }},
       {"skirt", [](double e) { return make_skirt_mesh({.edge_length = e}); }},
       {"dress", [](double e) { return make_dress_mesh({.edge_length = e}); }},
+      {"tshirt-dress", [](double e) { return make_tshirt_dress_mesh({.edge_length = e}); }},
       {"tank-top", [](double e) { return make_tank_top_mesh({.edge_length = e}); }},
       {"dress-guide", [](double) { return make_dress_guide_mesh(); }},
       {"tunic-guide", [](double) { return make_tunic_guide_mesh(); }},

@@ -154,6 +154,35 @@ TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {
   EXPECT_EQ(r.stages.size(), 3u);  // no pose/shape stage for a plain mesh
 }
 
+TEST(Fit, ScaleStaysWithinPlausibleAdultHeights) {
+  // A tight top of the body scaled to 0.75 (1.28 m tall, a child's size) and one scaled to 1.25
+  // (2.13 m): the fitted body stays within the height bounds, at the nearer bound.
+  const CoarseBody& body = coarse_body();
+  const double h = body.body().mesh.V.col(1).maxCoeff() - body.body().mesh.V.col(1).minCoeff();
+  for (const double s_true : {0.75, 1.25}) {
+    const MatX3d W = s_true * body.body().mesh.V;
+    const MatX3d N = normals(W, body.faces());
+    const double lo = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+    const double hi = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+    std::vector<int> keep;
+    for (int i = 0; i < W.rows(); ++i) {
+      if (W(i, 1) > lo && W(i, 1) < hi) keep.push_back(i);
+    }
+    MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
+    for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+    FitOptions o;
+    o.fit_pose = false;
+    o.fit_shape = false;
+    o.rigid_iterations = 10;
+    o.penetration_iterations = 2;
+    const FitResult r = fit_body(body, G, MatX3i(), o);
+    const double height = r.scale * h;
+    EXPECT_GE(height, o.min_height - 1e-9) << s_true;
+    EXPECT_LE(height, o.max_height + 1e-9) << s_true;
+    EXPECT_NEAR(height, s_true < 1 ? o.min_height : o.max_height, 0.01) << s_true;
+  }
+}
+
 TEST(Fit, MeasureCountsVerticesInside) {
   const CoarseBody& body = coarse_body();
   const MatX3d& V = body.body().mesh.V;

@@ -67,6 +67,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"trousers", make_trousers_mesh, 3, 1.0},
                       Case{"skirt", make_skirt_mesh, 2, 0.6},
                       Case{"dress", make_dress_mesh, 4, 1.2},
+                      Case{"tshirt_dress", make_tshirt_dress_mesh, 4, 1.05},
                       Case{"tank_top", make_tank_top_mesh, 4, 0.66}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 

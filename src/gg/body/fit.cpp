@@ -135,7 +135,16 @@ class Problem {
     return W;
   }
   void clamp(VectorXd& x) const {
+    x[0] = std::clamp(x[0], log_scale_lo_, log_scale_hi_);
     for (int k = 0; k < S_; ++k) x[7 + k] = std::clamp(x[7 + k], lo_[k], hi_[k]);
+  }
+  // Bounds of log(scale) from the height bounds and the body's own height.
+  void set_scale_bounds(double body_height) {
+    if (!(body_height > 0)) return;
+    log_scale_lo_ = std::log(o_.min_height / body_height);
+    log_scale_hi_ = std::log(o_.max_height / body_height);
+    if (log_scale_lo_ > 0) log_scale_lo_ = 0;  // a body taller than the bounds keeps its size
+    if (log_scale_hi_ < 0) log_scale_hi_ = 0;
   }
   double prior(const VectorXd& x) const {
     double e = o_.scale_prior * x[0] * x[0];
@@ -239,6 +248,7 @@ class Problem {
   std::vector<int> joints_;
   int S_ = 0;
   VectorXd x0_, scale_, lo_, hi_;
+  double log_scale_lo_ = -1e9, log_scale_hi_ = 1e9;
   mutable MatX3d cache_;
   mutable VectorXd cache_key_;
   mutable bool cache_valid_ = false;
@@ -267,6 +277,7 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
   // (skirts, trousers), centred on the torso there; a few rigid steps from each, the best kept.
   const MatX3d& B0 = pb.rest(pb.x0());
   const double by0 = B0.col(1).minCoeff(), bh = B0.col(1).maxCoeff() - by0;
+  pb.set_scale_bounds(bh);
   const double bcx = 0.5 * (B0.col(0).minCoeff() + B0.col(0).maxCoeff());
   const double gtop = G.col(1).maxCoeff();
   const double gcx = 0.5 * (G.col(0).minCoeff() + G.col(0).maxCoeff());

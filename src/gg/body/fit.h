@@ -23,7 +23,11 @@ struct FitOptions {
   int penetration_iterations = 12;
   double pose_prior = 5e-5;     // weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2)
   double shape_prior = 1e-5;    // weight of sum ((x - x0) / scale)^2
-  double scale_prior = 1e-3;    // weight of log(scale)^2
+  // Weight of log(scale)^2. A loose garment (a dress, an A-line skirt) says little about the
+  // wearer's size; without a firm prior the fit shrinks the body into the garment.
+  double scale_prior = 2e-3;
+  // The scaled body's height (m) is kept within these bounds (plausible adults).
+  double min_height = 1.50, max_height = 2.00;
   double penetration_weight = 30.0;
   bool fit_pose = true;
   bool fit_shape = true;

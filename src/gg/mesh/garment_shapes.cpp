@@ -244,6 +244,29 @@ TriMesh make_tshirt_mesh(const GarmentShapeOptions& o) {
   return build_garment(pieces, o, Inflation{0.018, 0.055, 0.15});
 }
 
+TriMesh make_tshirt_dress_mesh(const GarmentShapeOptions& o) {
+  // The T-shirt's short sleeves on a fitted bodice that flares from the waist into an A-line
+  // skirt; right half of the outline from the hem's centre line to the neck's, as the T-shirt.
+  const P2 d(std::cos(std::numbers::pi / 6), -std::sin(std::numbers::pi / 6));  // sleeve axis
+  const P2 armpit(0.245, 0.83), shoulder(0.215, 1.02);
+  const P2 cuff_top = shoulder + 0.22 * d, cuff_bottom = armpit + 0.11 * d;
+  const P2 cuff_dir = (cuff_top - cuff_bottom).normalized();
+  const P2 cuff_b = cuff_top - cuff_dir * 0.17;  // a 0.17 m wide cuff
+  const std::vector<P2> side =
+      round_corners({P2(0.42, 0), P2(0.225, 0.64), armpit, cuff_b}, 0.04);
+  std::vector<Piece> pieces;
+  pieces.push_back({{P2(-0.42, 0), P2(0.42, 0)}, false});                 // hem
+  pieces.push_back({side, true});                                         // side + underarm
+  pieces.push_back({{cuff_b, cuff_top}, false});                          // right cuff
+  pieces.push_back({{cuff_top, shoulder, P2(0.08, 1.05)}, true});         // sleeve top + shoulder
+  pieces.push_back({ellipse_arc(P2(0, 1.05), 0.08, 0.10, 0.0, -std::numbers::pi), false});  // neck
+  pieces.push_back({mirrored({cuff_top, shoulder, P2(0.08, 1.05)}), true});
+  pieces.push_back({mirrored({cuff_b, cuff_top}), false});
+  pieces.push_back({mirrored(side), true});
+  // Rounder than the flat panels of the T-shirt: about 0.25 m deep, as a dress worn on a body.
+  return build_garment(pieces, o, Inflation{0.018, 0.105, 0.15});
+}
+
 TriMesh make_trousers_mesh(const GarmentShapeOptions& o) {
   std::vector<Piece> pieces;
   const std::vector<P2> outer = {P2(0.23, 0), P2(0.22, 0.80), P2(0.19, 1.0)};

@@ -24,6 +24,9 @@ struct GarmentShapeOptions {
 
 // T-shirt, 0.7 m tall, 4 openings: neck, two sleeves, hem.
 TriMesh make_tshirt_mesh(const GarmentShapeOptions& options = {});
+// T-shirt dress, 1.05 m tall, 4 openings: neck, two short sleeves, hem (fitted waist, A-line
+// skirt; sized for an adult of about 1.70 m: bodice half-width 0.245 m, hem half-width 0.42 m).
+TriMesh make_tshirt_dress_mesh(const GarmentShapeOptions& options = {});
 // Trousers, 1.0 m tall, 3 openings: waist, two legs.
 TriMesh make_trousers_mesh(const GarmentShapeOptions& options = {});
 // A-line skirt, 0.6 m tall, 2 openings: waist, hem.

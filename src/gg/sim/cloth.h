@@ -35,10 +35,10 @@ struct ClothParams {
   int substeps = 20;  // per frame
   // XPBD stretch passes per substep (multipliers accumulated over the passes). One pass leaves a
   // hanging garment visibly stretched where it hangs from (error ~ chain length * g dt^2).
-  int stretch_iterations = 4;
+  int stretch_iterations = 8;
   // Rounds of (strain limit, body projection) after the collision pass of each substep, so the
   // limit also holds where the body pushes the cloth (a garment hanging on the shoulders).
-  int limit_iterations = 3;
+  int limit_iterations = 5;
   // m, cell size of the body's signed-distance grid (trilinear; parts thinner than about a cell
   // are blurred).
   double sdf_cell = 0.008;
