@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include <Eigen/Cholesky>
@@ -14,6 +15,7 @@
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
 #include "gg/geometry/vertex_normals.h"
+#include "gg/mesh/boundary_loops.h"
 
 namespace gg::body {
 namespace {
@@ -254,6 +256,38 @@ class Problem {
   mutable bool cache_valid_ = false;
 };
 
+// Where a garment is worn, from its openings: a top or a dress hangs from the shoulders (its
+// highest opening, the neck, is much narrower than the garment just below it); a skirt or
+// trousers sit at the waist (the highest opening spans the garment's top). Closed meshes or
+// garments without faces are ambiguous: both placements are tried.
+enum class WornAt { shoulders, waist, unknown };
+
+WornAt worn_at(const MatX3d& G, const MatX3i& F) {
+  if (F.rows() == 0) return WornAt::unknown;
+  const auto loops = boundary_loops(G, F);
+  const BoundaryLoop* top = nullptr;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const auto& l : loops) {
+    if (l.vertices.size() < 3) continue;
+    double y = 0;
+    for (int v : l.vertices) y += G(v, 1);
+    y /= static_cast<double>(l.vertices.size());
+    if (y > best) best = y, top = &l;
+  }
+  if (!top) return WornAt::unknown;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, ymin = lo;
+  for (int v : top->vertices) lo = std::min(lo, G(v, 0)), hi = std::max(hi, G(v, 0)), ymin = std::min(ymin, G(v, 1));
+  const double opening = hi - lo;
+  // The garment's width in the band from the opening's lowest point to 15% of its height below.
+  const double gh = G.col(1).maxCoeff() - G.col(1).minCoeff();
+  double wlo = std::numeric_limits<double>::infinity(), whi = -wlo;
+  for (Eigen::Index i = 0; i < G.rows(); ++i) {
+    if (G(i, 1) <= ymin && G(i, 1) >= ymin - 0.15 * gh) wlo = std::min(wlo, G(i, 0)), whi = std::max(whi, G(i, 0));
+  }
+  if (!(whi > wlo)) return WornAt::unknown;
+  return opening < 0.7 * (whi - wlo) ? WornAt::shoulders : WornAt::waist;
+}
+
 }  // namespace
 
 FitMeasure measure_fit(const Eigen::Ref<const MatX3d>& body_V, const Eigen::Ref<const MatX3i>& body_F,
@@ -264,17 +298,19 @@ FitMeasure measure_fit(const Eigen::Ref<const MatX3d>& body_V, const Eigen::Ref<
 }
 
 FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garment_V,
-                   const Eigen::Ref<const MatX3i>& /*garment_F*/, const FitOptions& o) {
+                   const Eigen::Ref<const MatX3i>& garment_F_in, const FitOptions& o) {
   if (garment_V.rows() < 4 || !garment_V.allFinite()) {
     throw InvalidInputError("fit: the garment needs at least 4 finite vertices");
   }
   const MatX3d G = garment_V;
+  const MatX3i garment_F = garment_F_in;
   Problem pb(body, G, o);
   FitResult res;
   using clk = std::chrono::steady_clock;
 
   // Initial placement: the garment's top at the body's shoulders (tops, dresses) or at its waist
-  // (skirts, trousers), centred on the torso there; a few rigid steps from each, the best kept.
+  // (skirts, trousers), as its openings say (worn_at), centred on the torso there; when they do
+  // not say, a few rigid steps from each and the best kept.
   const MatX3d& B0 = pb.rest(pb.x0());
   const double by0 = B0.col(1).minCoeff(), bh = B0.col(1).maxCoeff() - by0;
   pb.set_scale_bounds(bh);
@@ -286,7 +322,11 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
   VectorXd best_x;
   double best_e = 1e300;
   const auto t_init = clk::now();
-  for (double level : {0.84, 0.62}) {
+  std::vector<double> levels;
+  const WornAt worn = worn_at(G, garment_F);
+  if (worn != WornAt::waist) levels.push_back(0.84);
+  if (worn != WornAt::shoulders) levels.push_back(0.62);
+  for (double level : levels) {
     const double ly = by0 + level * bh;
     double zs = 0;
     int zn = 0;
@@ -352,6 +392,7 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
   if (all.size() > rigid.size()) run_stage("pose_shape", all, o.pose_shape_iterations, false);
   run_stage("penetration", all, o.penetration_iterations, true);
 
+  res.placement = worn == WornAt::shoulders ? "shoulders" : worn == WornAt::waist ? "waist" : "best of shoulders and waist";
   res.V = pb.world(x);
   res.F = body.faces();
   res.scale = std::exp(x[0]);

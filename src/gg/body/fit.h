@@ -60,9 +60,14 @@ struct FitResult {
   Eigen::VectorXd shape;                 // shape coefficients (PosableBody::shape_names order)
   std::vector<Eigen::Vector3d> pose;     // #J axis-angle rotations
   std::vector<FitStage> stages;
+  // Where the garment was placed first: "shoulders" (its highest opening is much narrower than
+  // the garment below it: tops, dresses), "waist" (skirts, trousers) or, for closed meshes,
+  // "best of shoulders and waist".
+  std::string placement;
 };
 
-// garment_V: #G by 3 garment vertices in metres (welded), garment_F its faces (for normals).
+// garment_V: #G by 3 garment vertices in metres (welded), garment_F its faces (its openings decide
+// the initial placement; may be empty).
 FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garment_V,
                    const Eigen::Ref<const MatX3i>& garment_F, const FitOptions& options = {});
 

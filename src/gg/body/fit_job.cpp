@@ -113,6 +113,7 @@ nlohmann::json fit_garment(const TriMesh& garment, const std::string& garment_na
     if (q.norm() > 0) p["pose_axis_angle_deg"][sk.names[static_cast<size_t>(jn)]] = {q.x() * kDeg, q.y() * kDeg, q.z() * kDeg};
   }
   j["parameters"] = p;
+  j["placement"] = r.placement;
   return j;
 }
 
