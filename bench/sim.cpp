@@ -2,8 +2,8 @@
 // self-collision on, body collision on) for procedural T-shirts draped on a body.
 //   build/bin/bench_sim                                   all cases
 //   build/bin/bench_sim --benchmark_filter=Tshirt/0       the ~3K-vertex garment
-// Body: /work/shared/data/garmentcode_body.obj (or GG_BENCH_BODY) when present, else a capsule
-// body built here. Cases: Tshirt/0 = edge 0.0176 m (~3K welded vertices), Tshirt/1 = edge
+// Body: garmentgen's default parametric body (1.70 m, A-pose), or the mesh file GG_BENCH_BODY
+// (unit inferred from its size). 24 frames per case. Cases: Tshirt/0 = edge 0.0176 m (~3K welded vertices), Tshirt/1 = edge
 // 0.0068 m (~20K). The T-shirt is placed with its shoulders at 83% of the body's height, centred
 // on the torso. Counters:
 //   ms_per_frame  wall time of one 24 fps frame (the iteration)
@@ -20,9 +20,9 @@
 #include <map>
 #include <memory>
 
+#include "gg/body/parametric_body.h"
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/garment_shapes.h"
-#include "gg/mesh/primitives.h"
 #include "gg/mesh/units.h"
 #include "gg/mesh/weld.h"
 #include "gg/sim/cloth.h"
@@ -43,23 +43,18 @@ struct Body {
 
 const Body& body() {
   static const Body b = [] {
-    const char* env = std::getenv("GG_BENCH_BODY");
-    const std::filesystem::path p = env ? env : "/work/shared/data/garmentcode_body.obj";
     Body out;
-    if (std::filesystem::exists(p)) {
-      const gg::TriMesh m = gg::read_mesh(p);
+    if (const char* env = std::getenv("GG_BENCH_BODY")) {
+      const gg::TriMesh m = gg::read_mesh(env);
       const double longest = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).maxCoeff();
       const auto w = gg::weld_positions(m.V, m.F);
       out.V = w.V * gg::metres_per_unit(gg::infer_unit_from_extent(longest));
       out.F = w.F;
     } else {
-      // A capsule torso 1.72 m tall: a sphere stretched along Y, feet at 0.
-      const gg::TriMesh m = gg::make_icosphere(1.0, 4);
-      out.V = m.V;
-      out.F = m.F;
-      for (int i = 0; i < out.V.rows(); ++i) {
-        out.V.row(i) = Eigen::RowVector3d(0.17 * m.V(i, 0), 0.86 + 0.86 * m.V(i, 1), 0.12 * m.V(i, 2));
-      }
+      // garmentgen's default body (1.70 m, A-pose), as `garmentgen body make` writes it.
+      const gg::body::ParametricBody pb = gg::body::make_parametric_body(gg::body::BodyShape{});
+      out.V = pb.mesh.V;
+      out.F = pb.mesh.F;
     }
     return out;
   }();
@@ -113,7 +108,7 @@ void BM_Tshirt(benchmark::State& state) {
   state.counters["inside_pct"] = 100.0 * s.penetrating / solver.num_vertices();
   state.counters["load1"] = load1();
 }
-BENCHMARK(BM_Tshirt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(48)->UseRealTime();
+BENCHMARK(BM_Tshirt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(24)->UseRealTime();
 
 }  // namespace
 

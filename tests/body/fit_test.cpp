@@ -13,6 +13,8 @@
 #include "gg/body/lbs.h"
 #include "gg/body/parametric_body.h"
 #include "gg/io/mesh_io.h"
+#include "gg/mesh/garment_shapes.h"
+#include "gg/mesh/weld.h"
 #include "test_temp_dir.h"
 
 namespace gg::body {
@@ -182,6 +184,29 @@ TEST(Fit, ScaleStaysWithinPlausibleAdultHeights) {
     EXPECT_LE(height, o.max_height + 1e-9) << s_true;
     EXPECT_NEAR(height, s_true < 1 ? o.min_height : o.max_height, 0.01) << s_true;
   }
+}
+
+TEST(Fit, OpeningsDecideWhereTheGarmentIsPlaced) {
+  // Tops and dresses (narrow neck or straps above a wider body) hang from the shoulders; skirts
+  // and trousers (the highest opening spans the garment) sit at the waist; a garment given
+  // without faces has no openings and both placements are tried.
+  const CoarseBody& body = coarse_body();
+  FitOptions o;
+  o.fit_pose = o.fit_shape = false;
+  o.rigid_iterations = 1;
+  o.penetration_iterations = 1;
+  const struct {
+    TriMesh mesh;
+    const char* expected;
+  } cases[] = {{make_tshirt_mesh({.edge_length = 0.05}), "shoulders"},
+               {make_tshirt_dress_mesh({.edge_length = 0.05}), "shoulders"},
+               {make_skirt_mesh({.edge_length = 0.05}), "waist"}};
+  for (const auto& c : cases) {
+    const WeldResult w = weld_positions(c.mesh.V, c.mesh.F);
+    EXPECT_EQ(fit_body(body, w.V, w.F, o).placement, c.expected) << c.expected;
+  }
+  const WeldResult w = weld_positions(cases[0].mesh.V, cases[0].mesh.F);
+  EXPECT_EQ(fit_body(body, w.V, MatX3i(), o).placement, "best of shoulders and waist");
 }
 
 TEST(Fit, MeasureCountsVerticesInside) {
