@@ -63,6 +63,8 @@ void register_serve(CLI::App& app) {
     pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
     serve::StudioServer server(o);
     const int port = server.bind();
+    // Started: what the workspace scan warned about is printed now, later warnings at once.
+    gg::release_warnings();
     const std::string host = o.host.find(':') != std::string::npos ? "[" + o.host + "]" : o.host;
     info("garmentgen serve: http://{}:{}/  (workspace {}; Ctrl-C to stop)", host, port, o.workspace.string());
     std::fflush(stderr);

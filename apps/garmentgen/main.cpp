@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
   gg::cli::register_batch(app);
 
   // Every failure is exactly one line on stderr: "garmentgen: error: <file or option>: <problem>".
+  // Warnings are held while the command runs and printed only when it succeeds (gg/core/log.h).
   auto fail = [](int code, std::string message) {
+    gg::discard_warnings();
     for (char& c : message) {
       if (c == '\n' || c == '\r') c = ' ';
     }
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "garmentgen: error: %s\n", message.c_str());
     return code;
   };
+  gg::hold_warnings();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -80,5 +83,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return fail(gg::kExitInternal, std::string("internal error: ") + e.what());
   }
+  gg::release_warnings();
   return gg::kExitOk;
 }

@@ -90,6 +90,29 @@ TEST(Cli, BadInputExitsThreeWithOneLineNamingTheFile) {
   fs::remove_all(d);
 }
 
+TEST(Cli, WarningsBeforeAnErrorAreNotPrintedAndPrintAtTheEndOnSuccess) {
+  const fs::path d = temp_dir("held");
+  // Both files name a material library that does not exist (as artist exports often do); the
+  // second then fails on a face index.
+  std::ofstream(d / "good.obj") << "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(d / "bad.obj") << "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n";
+  const CliResult bad = run_cli("inspect " + (d / "bad.obj").string());
+  EXPECT_EQ(bad.code, 3) << bad.out;
+  EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
+  EXPECT_EQ(bad.out.rfind("garmentgen: error: ", 0), 0u) << bad.out;
+
+  const CliResult good = run_cli("inspect " + (d / "good.obj").string());
+  EXPECT_EQ(good.code, 0) << good.out;
+  const std::size_t w = good.out.find("warning: " + (d / "good.obj").string() + ": cannot read material library");
+  ASSERT_NE(w, std::string::npos) << good.out;
+  EXPECT_EQ(good.out.find("warning:", w + 1), std::string::npos) << "printed once: " << good.out;
+
+  const CliResult quiet = run_cli("inspect --quiet " + (d / "good.obj").string());
+  EXPECT_EQ(quiet.code, 0);
+  EXPECT_EQ(quiet.out.find("warning:"), std::string::npos) << quiet.out;
+  fs::remove_all(d);
+}
+
 TEST(Cli, DeformWritesOutputsInTemplateLayout) {
   const fs::path d = temp_dir("deform");
   const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 16, 6);

@@ -2,13 +2,25 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <mutex>
+#include <string>
+#include <vector>
 
 namespace gg {
 namespace {
 std::atomic<Verbosity> g_verbosity{Verbosity::kNormal};
+
+std::mutex g_held_mutex;
+bool g_holding = false;
+std::vector<std::string> g_held;
+
+void print_warning(std::string_view msg) {
+  std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(msg.size()), msg.data());
 }
+}  // namespace
 
 void set_verbosity(Verbosity v) { g_verbosity = v; }
 Verbosity verbosity() { return g_verbosity; }
@@ -20,7 +32,42 @@ void log_info(std::string_view msg) {
 
 void log_warn(std::string_view msg) {
   if (g_verbosity == Verbosity::kQuiet) return;
-  std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(msg.size()), msg.data());
+  {
+    const std::lock_guard<std::mutex> lock(g_held_mutex);
+    if (g_holding) {
+      g_held.emplace_back(msg);
+      return;
+    }
+  }
+  print_warning(msg);
+}
+
+void hold_warnings() {
+  const std::lock_guard<std::mutex> lock(g_held_mutex);
+  g_holding = true;
+}
+
+void release_warnings() {
+  std::vector<std::string> held;
+  {
+    const std::lock_guard<std::mutex> lock(g_held_mutex);
+    held.swap(g_held);
+    g_holding = false;
+  }
+  // A warning raised by several stages (the same file read twice) is printed once.
+  std::vector<std::string> printed;
+  for (const std::string& m : held) {
+    if (std::find(printed.begin(), printed.end(), m) != printed.end()) continue;
+    printed.push_back(m);
+    if (g_verbosity != Verbosity::kQuiet) print_warning(m);
+  }
+  std::fflush(stderr);
+}
+
+void discard_warnings() {
+  const std::lock_guard<std::mutex> lock(g_held_mutex);
+  g_held.clear();
+  g_holding = false;
 }
 
 Progress::Progress(std::string label, int total)

@@ -20,6 +20,15 @@ void log_info(std::string_view msg);
 // Warning (suppressed by --quiet; warnings that matter also go into reports).
 void log_warn(std::string_view msg);
 
+// Holding warnings back: a command that fails must print exactly one line (its error), so the CLI
+// holds every warning while a command runs and prints them when it succeeds. While held,
+// log_warn only records the message (thread-safe); release_warnings() prints what was held, in
+// order and once each, and stops holding (later warnings print at once: a server calls it when it
+// starts listening); discard_warnings() forgets what was held and stops holding.
+void hold_warnings();
+void release_warnings();
+void discard_warnings();
+
 template <typename... Args>
 void info(fmt::format_string<Args...> f, Args&&... args) {
   log_info(fmt::format(f, std::forward<Args>(args)...));
