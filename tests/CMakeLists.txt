@@ -55,3 +55,12 @@ add_test(NAME studio_browser
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
           ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
 set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 150)
+# Blender imports generate's OBJ and GLB as a user would (tools/blender_import_check.py); Blender
+# is in the Makefile's DEB_PACKAGES, and the test is only defined where it is installed.
+find_program(GG_BLENDER blender)
+if(GG_BLENDER)
+  add_test(NAME blender_import
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/blender_import_test.sh $<TARGET_FILE:garmentgen>
+            ${GG_BLENDER} ${PROJECT_SOURCE_DIR}/tools/blender_import_check.py)
+  set_tests_properties(blender_import PROPERTIES LABELS "blender;pipeline" TIMEOUT 300)
+endif()

@@ -124,6 +124,13 @@ void register_generate(CLI::App& app) {
                   "Texture atlas size in pixels, 16..8192 (0: no texture; default 1024 when the "
                   "template has UVs)")
       ->check(texture_size(true));
+  auto* repack = cmd->add_flag("--repack-uvs", a->o.repack_uvs,
+                                "Repack the template's UV islands to fill the atlas at one texel density "
+                                "(changes the UVs; default: the template's UVs are kept)");
+  cmd->add_option("--repack-padding", a->o.repack_padding, "Texels between repacked UV islands")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256))
+      ->needs(repack);
   cmd->add_option("--back-image", a->o.back_image, "Photo of the garment's back, framed like the front");
   cmd->add_option("--painter-cmd", a->o.painter_cmd,
                   "External painter for unseen views: PROG ARGS {render} {mask} {depth} {out} {prompt}");

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@
 #include "gg/pipeline/report_json.h"
 #include "gg/render/pictures.h"
 #include "gg/texture/estimate_texture.h"
+#include "gg/texture/pack_uv_islands.h"
+#include "gg/pipeline/export_garment.h"
 #include "gg/texture/painter.h"
 #include "gg/texture/textured_render.h"
 
@@ -46,16 +49,22 @@ void make_dir(const std::filesystem::path& dir) {
 
 struct TextureArgs {
   std::string mesh, image, mask, back, painter_cmd, out, prompt = "a garment";
-  int size = 1024, padding = 16, max_views = 6, views = 8;
+  int size = 1024, padding = 16, max_views = 6, views = 8, repack_padding = 8;
+  bool repack_uvs = false;
   double painter_timeout_s = 600.0;
   bool no_view_selection = false, no_mirror = false;
 };
 
 // The texture stage, every output written into the staging folder, then published.
 void texture_into(const TextureArgs& a, StagingDir& stage) {
-  const TriMesh mesh = read_mesh(a.mesh);
+  TriMesh mesh = read_mesh(a.mesh);
   check_has_shape(mesh, a.mesh);
   if (!mesh.has_uvs()) throw InvalidInputError(fmt::format("{}: the mesh has no UVs", a.mesh));
+  std::optional<PackedUvs> packing;
+  if (a.repack_uvs) {
+    packing = pack_uv_islands(mesh.V, mesh.F, mesh.UV, mesh.FUV, {.atlas_size = a.size, .padding = a.repack_padding});
+    mesh.UV = packing->UV;
+  }
   const cv::Mat rgba = read_image_rgba(a.image);
   cv::Mat image;
   cv::cvtColor(rgba, image, cv::COLOR_BGRA2BGR);
@@ -110,6 +119,17 @@ void texture_into(const TextureArgs& a, StagingDir& stage) {
   nlohmann::json report = report_header("texture", "mesh");
   for (const auto& [k, v] : r.report.items()) report[k] = v;
   put_path(report, "mesh_file", a.mesh);
+  const nlohmann::json density = texel_density(mesh, a.size);
+  for (const auto& [k, v] : density.items()) report[k] = v;
+  if (packing) {
+    report["uv_layout"] = {{"source", "repacked"},
+                           {"islands", packing->islands.size()},
+                           {"padding_texels", a.repack_padding},
+                           {"template_uv_coverage", packing->coverage_before},
+                           {"uv_coverage", packing->coverage_after}};
+  } else {
+    report["uv_layout"] = {{"source", "mesh"}};
+  }
   put_path(report, "image_file", a.image);
   if (!a.mask.empty()) put_path(report, "mask_file", a.mask);
   report["image_camera"]["pixel_from_xy"] = {{A(0, 0), A(0, 1), A(0, 2)}, {A(1, 0), A(1, 1), A(1, 2)}};
@@ -151,6 +171,12 @@ void register_texture(CLI::App& app) {
   cmd->add_option("--prompt", a->prompt, "Prompt passed to the painter");
   cmd->add_option("--texture-size", a->size, "Atlas width and height, 16..8192")->check(texture_size(false));
   cmd->add_option("--padding", a->padding, "Gutter padding in texels")->check(CLI::Range(0, 256));
+  auto* repack = cmd->add_flag("--repack-uvs", a->repack_uvs,
+                               "Repack the mesh's UV islands to fill the atlas at one texel density (the "
+                               "written meshes get the new UVs)");
+  cmd->add_option("--repack-padding", a->repack_padding, "Texels between repacked UV islands")
+      ->check(CLI::Range(0, 256))
+      ->needs(repack);
   cmd->add_option("--max-views", a->max_views, "Painted views at most")->check(CLI::Range(0, 24));
   cmd->add_flag("--no-view-selection", a->no_view_selection, "Only the front (and back) images");
   cmd->add_flag("--no-mirrored-back", a->no_mirror, "Without --back-image, leave the back to the fill");

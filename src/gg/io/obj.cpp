@@ -489,6 +489,8 @@ void write_obj(const TriMesh& m, const fs::path& path, const ObjWriteOptions& op
   if (nrm)
     for (Eigen::Index i = 0; i < m.N.rows(); ++i)
       fmt::format_to(it, "vn {} {} {}\n", m.N(i, 0), m.N(i, 1), m.N(i, 2));
+  if (!opt.object_name.empty()) fmt::format_to(it, "o {}\n", opt.object_name);
+  if (nrm) fmt::format_to(it, "s 1\n");
   if (write_mtl && !materials) fmt::format_to(it, "usemtl material0\n");
   int group = -1, material = -1;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {

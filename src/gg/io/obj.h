@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string>
 #include <string_view>
 
 #include "gg/mesh/tri_mesh.h"
@@ -29,11 +30,15 @@ struct ObjWriteOptions {
   std::filesystem::path texture_path;
   bool write_uvs = true;
   bool write_normals = true;
+  // Written as `o NAME` before the faces (the object's name in Blender and other importers, which
+  // otherwise take the file name); empty: no `o` line.
+  std::string object_name;
 };
 
 // Writes v / vt / vn / f (1-based v/vt/vn) in the mesh's order with round-trip precision, plus
 // `<stem>.mtl` beside it when the mesh has materials or a texture. Both files are written
-// atomically.
+// atomically. With normals the faces are in smoothing group 1 (`s 1`): importers such as
+// Blender's shade a face flat unless it is in a smoothing group, whatever its `vn`.
 void write_obj(const TriMesh& mesh, const std::filesystem::path& path,
                const ObjWriteOptions& options = {});
 

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <vector>
 
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
 #include "gg/mesh/boundary_loops.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/mesh/weld.h"
 #include "gg/geometry/vertex_normals.h"
 #include "gg/texture/texel_geometry.h"
@@ -106,17 +109,41 @@ nlohmann::json named_openings(const ExportMesh& e) {
 
 nlohmann::json texel_density(const TriMesh& m, int atlas_size) {
   double uv_area = 0.0, area = 0.0;
+  // Per UV island (faces sharing UV vertices): the same ratio, for the spread of densities.
+  Eigen::VectorXi island;
+  int islands = 0;
+  if (m.has_uvs()) {
+    const Connectivity c = build_connectivity(m.FUV, int(m.UV.rows()));
+    island = c.vertex_components.face_component;
+    islands = c.vertex_components.count;
+  }
+  std::vector<double> island_area(islands, 0.0), island_uv_area(islands, 0.0);
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
     const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    area += 0.5 * (b - a).cross(c - a).norm();
+    const double af = 0.5 * (b - a).cross(c - a).norm();
+    area += af;
     if (m.has_uvs()) {
       const Eigen::Vector2d p = m.UV.row(m.FUV(f, 0)), q = m.UV.row(m.FUV(f, 1)), r = m.UV.row(m.FUV(f, 2));
-      uv_area += 0.5 * std::abs((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+      const double uf = 0.5 * std::abs((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+      uv_area += uf;
+      island_area[island(f)] += af;
+      island_uv_area[island(f)] += uf;
     }
   }
   nlohmann::json j;
   j["texel_density_px_per_m"] = area > 0 ? double(atlas_size) * std::sqrt(uv_area / area) : 0.0;
   j["uv_coverage"] = uv_area;
+  if (m.has_uvs()) {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (int i = 0; i < islands; ++i) {
+      if (!(island_area[i] > 0)) continue;
+      const double d = double(atlas_size) * std::sqrt(island_uv_area[i] / island_area[i]);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    j["uv_islands"] = islands;
+    if (hi > 0) j["texel_density_range_px_per_m"] = {lo, hi};
+  }
   if (m.has_uvs()) {
     const Eigen::RowVector2d lo = m.UV.colwise().minCoeff(), hi = m.UV.colwise().maxCoeff();
     j["uv_bbox"] = {lo.x(), lo.y(), hi.x(), hi.y()};

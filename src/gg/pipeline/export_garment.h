@@ -66,7 +66,8 @@ nlohmann::json named_openings(const ExportMesh& mesh);
 
 // Texel density of a textured mesh with an atlas of `atlas_size` texels: {texel_density_px_per_m
 // (sqrt of UV area in texels over surface area), uv_coverage (UV area / atlas area, overlaps
-// counted twice), uv_bbox [u0, v0, u1, v1]}.
+// counted twice), uv_bbox [u0, v0, u1, v1], uv_islands (faces connected through UV vertices),
+// texel_density_range_px_per_m [lowest, highest] of the islands' own densities}.
 nlohmann::json texel_density(const TriMesh& mesh, int atlas_size);
 
 }  // namespace gg

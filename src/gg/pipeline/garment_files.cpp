@@ -57,6 +57,7 @@ std::vector<std::string> write_garment_files(const std::filesystem::path& dir, c
     if (f == "obj") {
       ObjWriteOptions o;
       if (textured) o.texture_path = dir / "texture.png";
+      o.object_name = stem;  // the object is "garment" in Blender whatever the file is renamed to
       write_obj(mesh.mesh, path, o);
       written.push_back(stem + ".obj");
       if (std::filesystem::exists(dir / (stem + ".mtl"))) written.push_back(stem + ".mtl");

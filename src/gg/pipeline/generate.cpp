@@ -261,10 +261,23 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
   } else if (o.texture_size < 0) {
     resolved.texture_size = 1024;
   }
+  if (o.repack_uvs && !g.templ.mesh.has_uvs()) {
+    throw InvalidInputError(fmt::format("{}: the template has no UVs for --repack-uvs to repack", o.template_spec));
+  }
   stage_started("guide", 0.08);
   g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
   stage_started("deform", 0.12);
   g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
+  if (o.repack_uvs) {
+    // On the deformed garment: the density is uniform on the result's surface.
+    const TriMesh& d = g.deformation.garment;
+    g.uv_packing = pack_uv_islands(d.V, d.F, d.UV, d.FUV,
+                                   {.atlas_size = resolved.texture_size > 0 ? resolved.texture_size : 1024,
+                                    .padding = o.repack_padding});
+    g.deformation.garment.UV = g.uv_packing->UV;
+    info("generate: UV islands repacked ({}; atlas coverage {:.1f}% -> {:.1f}%)", g.uv_packing->islands.size(),
+         100.0 * g.uv_packing->coverage_before, 100.0 * g.uv_packing->coverage_after);
+  }
   const TriMesh& garment = g.deformation.garment;
   const PixelFromXy& A = g.guide.pixel_from_xy;
   if (resolved.texture_size > 0) stage_started("texture", 0.85);
@@ -337,6 +350,18 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
     j["texture"] = g.texture->report;
     const nlohmann::json density = texel_density(out, g.texture->texture.cols);
     for (const auto& [k, v] : density.items()) j["texture"][k] = v;
+  }
+  if (g.uv_packing) {
+    int rotated = 0;
+    for (const PackedIsland& is : g.uv_packing->islands) rotated += is.rotated ? 1 : 0;
+    j["uv_layout"] = {{"source", "repacked"},
+                      {"islands", g.uv_packing->islands.size()},
+                      {"rotated_islands", rotated},
+                      {"padding_texels", o.repack_padding},
+                      {"template_uv_coverage", g.uv_packing->coverage_before},
+                      {"uv_coverage", g.uv_packing->coverage_after}};
+  } else if (out.has_uvs()) {
+    j["uv_layout"] = {{"source", "template"}};
   }
   j["fit"] = g.fit;
   return j;
@@ -440,6 +465,9 @@ void check_options(const GenerateOptions& o) {
   positive(o.mask_timeout_s, "--mask-timeout");
   positive(o.painter_timeout_s, "--painter-timeout");
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
+  if (o.repack_padding < 0 || o.repack_padding > 256) {
+    throw UsageError(fmt::format("--repack-padding: must be 0..256 texels, got {}", o.repack_padding));
+  }
   if (o.texture_size != -1 && o.texture_size != 0 &&
       (o.texture_size < kMinTextureSize || o.texture_size > kMaxTextureSize)) {
     throw UsageError(fmt::format("--texture-size: must be 0 (no texture) or {}..{}, got {}", kMinTextureSize,

@@ -20,6 +20,7 @@
 #include "gg/pipeline/export_garment.h"
 #include "gg/render/image_camera.h"
 #include "gg/texture/estimate_texture.h"
+#include "gg/texture/pack_uv_islands.h"
 
 namespace gg {
 
@@ -56,6 +57,10 @@ struct GenerateOptions {
   std::string painter_cmd;
   double painter_timeout_s = 600.0;
   std::string prompt = "a garment";
+  // Repack the template's UV islands to fill the atlas (gg/texture/pack_uv_islands.h) with this
+  // many texels between islands; off: the template's UVs are kept as they are.
+  bool repack_uvs = false;
+  int repack_padding = 8;
   DeformConfig deform = default_generate_config();
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
@@ -128,6 +133,8 @@ struct GenerateResult {
   GuideStage guide;
   DeformStage deformation;
   std::optional<TextureResult> texture;
+  // --repack-uvs: the packing that replaced the template's UVs (deformation.garment has them).
+  std::optional<PackedUvs> uv_packing;
   // Stage 6: the result in metres (gg/pipeline/export_garment.h): template unit, placement, the
   // placed garment ready for export (normals, welded index) and the image camera of that frame.
   UnitChoice template_unit;

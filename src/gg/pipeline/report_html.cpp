@@ -186,9 +186,24 @@ button{margin-right:.4em}</style></head><body>
     h += "<h2>Textured result</h2><img src=\"renders/textured.png\" alt=\"textured turntable\">\n"
          "<h2>Texture atlas</h2><img src=\"texture.png\" alt=\"texture\" style=\"max-width:512px\">\n";
     const auto& t = r["texture"];
-    if (t.contains("texel_density_px_per_m"))
-      h += fmt::format("<p>Texel density {} texels per metre; the atlas covers {} of its area with UV islands.</p>\n",
-                       number(t, "texel_density_px_per_m"), number(t, "uv_coverage"));
+    if (t.contains("texel_density_px_per_m")) {
+      h += fmt::format("<p>Texel density {} texels per metre; UV islands cover {}% of the atlas",
+                       number(t, "texel_density_px_per_m"),
+                       fmt::format("{:.1f}", 100.0 * t.value("uv_coverage", 0.0)));
+      if (t.contains("texel_density_range_px_per_m") && t["texel_density_range_px_per_m"].size() == 2)
+        h += fmt::format(" ({} islands, {:.0f} to {:.0f} texels per metre)", t.value("uv_islands", 0),
+                         t["texel_density_range_px_per_m"][0].get<double>(),
+                         t["texel_density_range_px_per_m"][1].get<double>());
+      h += ".";
+      if (r.contains("uv_layout") && r["uv_layout"].value("source", "") == "repacked")
+        h += fmt::format(" The template's UV islands were repacked (<code>--repack-uvs</code>, {} texels apart); "
+                         "its own layout covered {:.1f}%.",
+                         r["uv_layout"].value("padding_texels", 0),
+                         100.0 * r["uv_layout"].value("template_uv_coverage", 0.0));
+      else
+        h += " The UVs are the template's own (<code>--repack-uvs</code> repacks them to fill the atlas).";
+      h += "</p>\n";
+    }
   }
   h += "<h2>Loss curves</h2><img src=\"loss.svg\" alt=\"loss curves\">\n";
   if (r.contains("loss_terms")) {
