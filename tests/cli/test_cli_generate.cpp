@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -86,5 +87,17 @@ TEST(CliTexture, PainterCommandRunsGarmentgenPaint) {
   const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
   EXPECT_EQ(report["painter"].get<std::string>(), "command");
   EXPECT_LT(report["harmonic_fill_fraction"].get<double>(), 0.5);
+  fs::remove_all(d);
+}
+
+TEST(CliGenerate, RepackPaddingNeedsRepackUvs) {
+  const fs::path d = temp_dir("repackopt");
+  ASSERT_EQ(run_cli("example-image tshirt --height 200 --out " + (d / "photo.png").string()).code, 0);
+  const CliResult r = run_cli("generate --image " + (d / "photo.png").string() + " --repack-padding 4 --out " +
+                              (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--repack-uvs"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
   fs::remove_all(d);
 }

@@ -120,8 +120,9 @@ TEST(Generate, PhotoToGarmentInTheImageFrame) {
   EXPECT_NE(html.find("<polygon points="), std::string::npos);
   // The Khronos validator: no errors, no warnings.
   const fs::path tools = fs::path(GG_SOURCE_DIR) / "tools";
-  if (fs::exists(tools / "node_modules/gltf-validator/package.json") &&
-      std::system("node --version > /dev/null 2>&1") == 0) {
+  // make deps installs it; a missing validator fails here rather than skipping the check.
+  EXPECT_TRUE(fs::exists(tools / "node_modules/gltf-validator/package.json")) << "run make deps";
+  if (fs::exists(tools / "node_modules/gltf-validator/package.json")) {
     const std::string cmd = "node \"" + (tools / "validate_gltf.mjs").string() + "\" \"" +
                             (o.out / "garment.glb").string() + "\" > \"" + (d / "validator.txt").string() + "\" 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
@@ -216,5 +217,48 @@ TEST(Generate, GuideContradictingTheTemplateIsReported) {
     contradiction |= w.get<std::string>().find("contradicts") != std::string::npos;
   }
   EXPECT_TRUE(contradiction) << report["warnings"].dump();
+  fs::remove_all(d);
+}
+
+TEST(Generate, RepackedUvsFillTheAtlasAtOneDensity) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const fs::path d = temp_dir("repack");
+  gg::write_png(gg::make_example_photo("tshirt", 256), d / "photo.png");
+  gg::GenerateOptions o;
+  o.image = d / "photo.png";
+  o.template_spec = "tshirt";
+  o.out = d / "out";
+  o.deform.iterations = 30;
+  o.deform.mesh_samples = o.deform.guide_samples = 1000;
+  o.deform.views = 1;
+  o.deform.view_size = 64;
+  o.silhouette_side = 96;
+  o.texture_size = 256;
+  o.repack_uvs = true;
+  o.repack_padding = 6;
+  const nlohmann::json report = gg::generate_garment(o);
+  const auto& layout = report["uv_layout"];
+  EXPECT_EQ(layout["source"], "repacked");
+  EXPECT_EQ(layout["padding_texels"], 6);
+  const double before = layout["template_uv_coverage"].get<double>(), after = layout["uv_coverage"].get<double>();
+  EXPECT_GT(after, 1.5 * before) << "the built-in T-shirt's panels use about a fifth of the atlas";
+  EXPECT_NEAR(report["texture"]["uv_coverage"].get<double>(), after, 1e-9);
+  const auto& range = report["texture"]["texel_density_range_px_per_m"];
+  EXPECT_LT(range[1].get<double>() / range[0].get<double>(), 1.001) << "one density for every island";
+
+  // The written garment carries the new UVs (same faces and UV indexing, coordinates in the atlas).
+  const gg::TriMesh templ = gg::builtin_template("tshirt");
+  const gg::TriMesh result = gg::read_mesh(o.out / "garment.obj");
+  ASSERT_EQ(result.FUV, templ.FUV);
+  EXPECT_GT((result.UV - templ.UV).cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_GE(result.UV.minCoeff(), 0.0);
+  EXPECT_LE(result.UV.maxCoeff(), 1.0);
+  const gg::TriMesh glb = gg::read_mesh(o.out / "garment.glb");
+  ASSERT_TRUE(glb.has_uvs());
+  // Blender shades an OBJ face smooth only in a smoothing group, and names the object by `o`.
+  const std::string obj = gg::read_text_file(o.out / "garment.obj");
+  EXPECT_NE(obj.find("\no garment\n"), std::string::npos);
+  EXPECT_NE(obj.find("\ns 1\n"), std::string::npos);
+  EXPECT_NE(gg::read_text_file(o.out / "report.html").find("were repacked"), std::string::npos);
   fs::remove_all(d);
 }
