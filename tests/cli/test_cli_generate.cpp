@@ -1,12 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
+#include "gg/io/mesh_io.h"
 #include "test_temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -99,5 +101,30 @@ TEST(CliGenerate, RepackPaddingNeedsRepackUvs) {
   EXPECT_NE(r.out.find("--repack-uvs"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST(CliTexture, RepackUvsWritesTheRepackedLayout) {
+  const fs::path d = temp_dir("texrepack");
+  ASSERT_EQ(run_cli("example-image tshirt --height 256 --out " + (d / "photo.png").string()).code, 0);
+  ASSERT_EQ(run_cli("shape tshirt --edge-length 0.05 --out " + (d / "tshirt.obj").string()).code, 0);
+  const CliResult r = run_cli("texture --quiet --mesh " + (d / "tshirt.obj").string() + " --image " +
+                              (d / "photo.png").string() + " --texture-size 128 --max-views 0 --repack-uvs" +
+                              " --repack-padding 4 --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  EXPECT_EQ(report["uv_layout"]["source"], "repacked");
+  EXPECT_GT(report["uv_layout"]["uv_coverage"].get<double>(),
+            1.5 * report["uv_layout"]["template_uv_coverage"].get<double>());
+  EXPECT_NEAR(report["uv_coverage"].get<double>(), report["uv_layout"]["uv_coverage"].get<double>(), 1e-6);
+  // The written OBJ has the new layout: its UV area is the reported coverage.
+  const gg::TriMesh m = gg::read_mesh(d / "out" / "garment.obj");
+  ASSERT_TRUE(m.has_uvs());
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector2d a = m.UV.row(m.FUV(f, 0)), b = m.UV.row(m.FUV(f, 1)), c = m.UV.row(m.FUV(f, 2));
+    area += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  EXPECT_NEAR(area, report["uv_layout"]["uv_coverage"].get<double>(), 1e-6);
   fs::remove_all(d);
 }

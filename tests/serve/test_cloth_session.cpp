@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include "gg/core/errors.h"
+#include "gg/mesh/primitives.h"
 #include "gg/pipeline/template_library.h"
 #include "gg/serve/cloth_session.h"
 
@@ -70,6 +72,43 @@ TEST(ServeCloth, FramesGrabAndRelease) {
   EXPECT_THROW(s.grab(0, Eigen::Vector3d(NAN, 0, 0)), gg::InvalidInputError);
   s.stop();
   EXPECT_FALSE(s.wait_frame(f->first + 1000, std::chrono::milliseconds(100)).has_value());
+}
+
+TEST(ServeCloth, WithABodyTheGarmentRestsOnItUnpinned) {
+  // The T-shirt over a "body": shoulders, an ellipsoid inside it (wider than the neck opening) just
+  // under its top. Nothing is pinned, so only the body holds it up; without the collider it would
+  // fall metres in the same time.
+  const gg::TriMesh shirt = gg::builtin_template("tshirt");
+  const Eigen::RowVector3d lo = shirt.V.colwise().minCoeff(), hi = shirt.V.colwise().maxCoeff();
+  const Eigen::RowVector3d radii(0.3, 0.1, 0.75 * 0.5 * (hi.z() - lo.z()));
+  gg::TriMesh body = gg::make_icosphere(1.0, 3);
+  const Eigen::RowVector3d centre(0.5 * (lo.x() + hi.x()), hi.y() - 0.12, 0.5 * (lo.z() + hi.z()));
+  for (Eigen::Index v = 0; v < body.V.rows(); ++v) body.V.row(v) = body.V.row(v).cwiseProduct(radii) + centre;
+  ClothSession s(shirt, body, ClothSessionOptions{});
+  const auto d = s.description();
+  EXPECT_TRUE(d["pinned"].empty());
+  ASSERT_TRUE(d["body"].is_object());
+  EXPECT_EQ(d["body"]["faces"].size(), 3 * std::size_t(body.F.rows()));
+  const int n = d["vertices"].get<int>();
+  double top0 = -1e9;
+  for (int v = 0; v < n; ++v) top0 = std::max(top0, d["positions"][3 * v + 1].get<double>());
+  std::uint64_t seen = 0;
+  std::optional<std::pair<std::uint64_t, std::string>> f;
+  while (seen < 60) {  // one simulated second at 60 frames per second
+    f = s.wait_frame(seen, std::chrono::milliseconds(5000));
+    ASSERT_TRUE(f.has_value());
+    seen = f->first;
+  }
+  double top = -1e9;
+  int inside = 0;
+  for (int v = 0; v < n; ++v) {
+    const Eigen::Vector3d p = vertex_of(f->second, v);
+    top = std::max(top, p.y());
+    if ((p.transpose() - centre).cwiseQuotient(radii).norm() < 0.9) ++inside;
+  }
+  EXPECT_GT(top, top0 - 0.25) << "the shoulders rest on the body (free fall: 4.9 m in a second)";
+  EXPECT_LT(inside, n / 100) << "vertices inside the body";
+  s.stop();
 }
 
 TEST(ServeCloth, SessionsAreBounded) {

@@ -85,13 +85,16 @@ TEST(ServeOptionsJson, MapsToGenerateArguments) {
                                          "--texture-size", "128", "--weight", "cd=2.5"};
   EXPECT_EQ(args, want);  // nlohmann orders keys alphabetically
   EXPECT_TRUE(generate_arguments(nlohmann::json::object()).empty());
+  EXPECT_EQ(generate_arguments(nlohmann::json::parse(R"({"body": "default"})")),
+            (std::vector<std::string>{"--body", "default"}));
+  EXPECT_TRUE(generate_arguments(nlohmann::json::parse(R"({"body": "none"})")).empty());
 }
 
 TEST(ServeOptionsJson, RejectsWhatItWouldIgnore) {
   for (const char* bad : {R"([1, 2])", R"({"iterations": 0})", R"({"iterations": 2.5})",
                           R"({"iterations": "10"})", R"({"texture_size": 8})", R"({"weights": {"nope": 1}})",
                           R"({"weights": {"cd": -1}})", R"({"sketch": 1})", R"({"out": "/tmp/x"})",
-                          R"({"guide_cmd": "rm -rf /"})"}) {
+                          R"({"guide_cmd": "rm -rf /"})", R"({"body": "/etc/passwd"})", R"({"body": true})"}) {
     EXPECT_THROW(generate_arguments(nlohmann::json::parse(bad)), gg::InvalidInputError) << bad;
   }
 }

@@ -79,6 +79,7 @@ function optionsJson() {
   const tex = $('opt-texture').value;
   if (tex) o.texture_size = Number(tex);
   if ($('opt-sketch').checked) o.sketch = true;
+  if (!('body' in o)) o.body = $('opt-body').checked ? 'default' : 'none';
   return o;
 }
 
@@ -368,7 +369,7 @@ async function startCloth() {
   }
   frameObject(cloth.mesh);
   studio.cloth = { session: s.session, framesReceived: 0, framesRendered: 0, started: performance.now(), moving: -1,
-    lastFrame: -1, vertices: s.vertices };
+    lastFrame: -1, vertices: s.vertices, body: !!s.body, pinned: s.pinned.length };
   $('touch').classList.add('active');
   streamFrames(s.session);
 }

@@ -81,7 +81,7 @@ json output_files(const fs::path& out) {
 std::vector<std::string> generate_arguments(const json& options) {
   if (!options.is_object()) throw InvalidInputError("options: must be a JSON object");
   static const std::vector<std::string> kKeys = {"iterations", "seed", "texture_size", "weights",
-                                                 "sketch", "guide_thickness", "prompt"};
+                                                 "sketch", "guide_thickness", "prompt", "body"};
   std::vector<std::string> args;
   for (const auto& [key, v] : options.items()) {
     if (key == "iterations") {
@@ -108,6 +108,12 @@ std::vector<std::string> generate_arguments(const json& options) {
       if (v.get<bool>()) args.push_back("--sketch");
     } else if (key == "guide_thickness") {
       args.insert(args.end(), {"--guide-thickness", fmt::format("{}", number_in(v, key, 1e-3, 10.0))});
+    } else if (key == "body") {
+      // Only the built-in body: a page must not name files on the server.
+      if (!v.is_string() || (v.get<std::string>() != "default" && v.get<std::string>() != "none")) {
+        throw InvalidInputError("options: 'body' must be \"default\" (fit the built-in body and drape on it) or \"none\"");
+      }
+      if (v.get<std::string>() == "default") args.insert(args.end(), {"--body", "default"});
     } else if (key == "prompt") {
       if (!v.is_string() || v.get<std::string>().size() > 500) {
         throw InvalidInputError("options: 'prompt' must be a string of at most 500 characters");

@@ -47,7 +47,7 @@ struct JobInput {
 };
 
 // `generate` arguments for the studio's options JSON (iterations, seed, texture_size, weights,
-// sketch, guide_thickness, prompt). Throws InvalidInputError naming the first bad key or value.
+// sketch, guide_thickness, prompt, body: "default" = generate --body default, "none"). Throws InvalidInputError naming the first bad key or value.
 std::vector<std::string> generate_arguments(const nlohmann::json& options);
 
 class JobStore {

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -417,9 +418,14 @@ void StudioServer::Impl::start_cloth(const httplib::Request& req, httplib::Respo
     send_error(res, 409, fmt::format("job {} is {}, not done: nothing to simulate yet", id, (*job)["status"].get<std::string>()));
     return;
   }
-  const TriMesh garment = read_mesh(jobs.output_dir(id) / "garment.obj");
+  // A job run with a body (generate --body) has the fitted body and the garment draped on it: the
+  // session starts from the drape with the body as collider. Otherwise the garment hangs pinned.
+  const std::filesystem::path dir = jobs.output_dir(id);
+  const bool draped = std::filesystem::exists(dir / "body.obj") && std::filesystem::exists(dir / "draped.obj");
+  const TriMesh garment = read_mesh(dir / (draped ? "draped.obj" : "garment.obj"));
+  const TriMesh body = draped ? read_mesh(dir / "body.obj") : TriMesh{};
   try {
-    const std::string sid = cloth.create(garment, TriMesh{}, ClothSessionOptions{});
+    const std::string sid = cloth.create(garment, body, ClothSessionOptions{});
     json d = cloth.get(sid)->description();
     d["session"] = sid;
     send_json(res, d, 201);
