@@ -55,3 +55,4 @@ add_test(NAME studio_browser
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
           ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
 set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 150)
+gg_test_module(templates gg_eval gg_sim gg_geometry)
