@@ -298,9 +298,9 @@ std::vector<GarmentKind> build_library() {
                  top_rest, make_tshirt});
   lib.push_back({"long-sleeve-shirt", "top", "long-sleeve shirt", 4,
                  {kChest, {"length", 72, 55, 85, "neck point to hem"}, kShoulder, kArmhole,
-                  {"sleeve_length", 60, 45, 70, "along the sleeve top from the shoulder point"},
+                  {"sleeve_length", 60, 45, 64, "along the sleeve top from the shoulder point"},
                   {"sleeve_opening", 24, 20, 30, "cuff circumference"},
-                  {"sleeve_angle", 40, 30, 50, "sleeve below horizontal (degrees)"}, kNeckWidth,
+                  {"sleeve_angle", 40, 34, 44, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 8, 5, 14, "front neck depth"}},
                  top_rest, make_long_sleeve});
   lib.push_back({"tank", "top", "tank top (sleeveless, straps)", 4,
@@ -314,7 +314,7 @@ std::vector<GarmentKind> build_library() {
                   {"sleeve_opening", 32, 26, 38, "cuff circumference"},
                   {"sleeve_angle", 25, 15, 40, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 7, 5, 12, "front neck depth"},
-                  {"collar_height", 4, 3, 7, "height of the band collar"}},
+                  {"collar_height", 4.5, 4, 7, "height of the band collar"}},
                  top_rest, make_polo});
   lib.push_back({"t-shirt-dress", "dress", "short-sleeve dress, flared", 4,
                  {kChest, {"length", 95, 80, 115, "neck point to hem"}, kShoulder, kArmhole,
@@ -356,9 +356,9 @@ std::vector<GarmentKind> build_library() {
                  {{"chest", 104, 84, 130, "chest circumference (ease is added)"},
                   {"length", 68, 55, 85, "neck point to hem"}, {"shoulder", 46, 38, 50, "shoulder width"},
                   {"armhole", 25, 20, 28, "armhole depth below the neck point"},
-                  {"sleeve_length", 60, 45, 70, "along the sleeve top from the shoulder point"},
+                  {"sleeve_length", 60, 45, 64, "along the sleeve top from the shoulder point"},
                   {"sleeve_opening", 28, 22, 34, "cuff circumference"},
-                  {"sleeve_angle", 40, 30, 50, "sleeve below horizontal (degrees)"}, kNeckWidth,
+                  {"sleeve_angle", 40, 34, 44, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"lapel_depth", 24, 10, 35, "depth of the V where the fronts part"}},
                  top_rest, make_jacket});
   return lib;

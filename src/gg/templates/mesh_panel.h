@@ -1,6 +1,5 @@
-// Panel mesher: a constrained Delaunay triangulation of a panel's outline refined to a particle
-// distance (interior seeds on a triangular lattice, CGAL's Delaunay_mesher_2 with exact predicates, then
-// Laplacian smoothing of the interior),
+// Panel mesher: CGAL's constrained Delaunay triangulation (exact predicates) of a panel's outline
+// and interior points on a triangular lattice at the particle distance, smoothed and re-triangulated,
 // with the outline's vertices where the caller puts them, so that stitched edges can share them.
 #pragma once
 
@@ -15,7 +14,8 @@ namespace gg::templates {
 
 struct PanelMeshOptions {
   double particle_distance = 2.0;  // cm: target edge length
-  int smoothing_iterations = 6;    // Laplacian passes over the interior vertices
+  int smoothing_iterations = 3;    // Laplacian passes over the interior vertices per round
+  int rounds = 3;                  // smoothing + re-triangulation rounds
 };
 
 struct PanelMesh {
@@ -29,13 +29,11 @@ struct PanelMesh {
 };
 
 // Meshes `panel` with its outline vertices at the arc-length fractions edge_u[e] of each edge e
-// (each list starts with 0, ascending, below 1). The refinement may split outline segments; the
-// fractions of such new points are appended to (*added)[e] and nothing is returned meshed until the
-// caller has put them into edge_u (and into the stitched partner edges) and called again: the
-// function returns false then. `stitched[e]`: no interior edge may join two vertices of stitched
-// edges (after stitching it would be shared by four faces); such edges are split.
-bool mesh_panel(const Panel& panel, const std::vector<std::vector<double>>& edge_u,
-                const std::vector<char>& stitched, const PanelMeshOptions& options,
-                PanelMesh& out, std::vector<std::vector<double>>& added);
+// (each list starts with 0, ascending, below 1); the outline is kept exactly, so stitched edges
+// meshed with the same fractions share their vertices. `stitched[e]`: no interior edge may join
+// two vertices of stitched edges (after stitching it would be shared by four faces); such edges
+// are split. Throws InvalidInputError when two outline points coincide.
+PanelMesh mesh_panel(const Panel& panel, const std::vector<std::vector<double>>& edge_u,
+                     const std::vector<char>& stitched, const PanelMeshOptions& options);
 
 }  // namespace gg::templates

@@ -106,38 +106,10 @@ SewnGarment sew_pattern(const Pattern& pat, const SewOptions& opt) {
     }
   }
   std::vector<PanelMesh> meshes(np);
-  std::vector<char> done(np, 0);
-  for (int round = 0;; ++round) {
-    if (round > 12) throw TopologyError("pattern '" + pat.name + "': the panel meshes did not settle on shared seam vertices");
-    bool all = true;
-    for (int p = 0; p < np; ++p) {
-      if (done[p]) continue;
-      std::vector<char> stitched(pat.panels[p].edges.size());
-      for (std::size_t e = 0; e < stitched.size(); ++e) stitched[e] = stitch_of[p][e] >= 0;
-      std::vector<std::vector<double>> added;
-      if (mesh_panel(pat.panels[p], edge_u[p], stitched, opt.mesh, meshes[p], added)) {
-        done[p] = 1;
-        continue;
-      }
-      all = false;
-      for (int e = 0; e < int(added.size()); ++e) {
-        for (double u : added[e]) {
-          edge_u[p][e].push_back(u);
-          if (const int s = stitch_of[p][e]; s >= 0) {
-            const Stitch& st = pat.stitches[s];
-            const EdgeRef o = (st.a.panel == p && st.a.edge == e) ? st.b : st.a;
-            edge_u[o.panel][o.edge].push_back(st.same_direction ? u : 1.0 - u);
-            done[o.panel] = 0;
-          }
-        }
-      }
-      for (int q = 0; q < np; ++q)
-        for (auto& us : edge_u[q]) {
-          std::sort(us.begin(), us.end());
-          us.erase(std::unique(us.begin(), us.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), us.end());
-        }
-    }
-    if (all) break;
+  for (int p = 0; p < np; ++p) {
+    std::vector<char> stitched(pat.panels[p].edges.size());
+    for (std::size_t e = 0; e < stitched.size(); ++e) stitched[e] = stitch_of[p][e] >= 0;
+    meshes[p] = mesh_panel(pat.panels[p], edge_u[p], stitched, opt.mesh);
   }
   // Global numbering and merging of stitched vertices.
   std::vector<int> offset(np + 1, 0);
