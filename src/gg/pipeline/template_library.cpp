@@ -9,6 +9,7 @@
 #include "gg/eval/silhouette.h"
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/garment_shapes.h"
+#include "gg/templates/garment_library.h"
 
 namespace gg {
 
@@ -24,14 +25,16 @@ TriMesh builtin_template(const std::string& name) {
   if (name == "dress") return make_dress_mesh(o);
   if (name == "skirt") return make_skirt_mesh(o);
   if (name == "trousers") return make_trousers_mesh(o);
+  if (const templates::GarmentKind* k = templates::find_garment(name)) return templates::make_garment(*k).mesh;
   std::string list;
   for (const auto& n : builtin_template_names()) list += (list.empty() ? "" : ", ") + n;
+  for (const auto& k : templates::garment_library()) list += ", " + k.name;
   throw InvalidInputError(fmt::format("unknown template '{}' (built-in: {}; or a mesh file)", name, list));
 }
 
 bool is_builtin_template(const std::string& spec) {
   const auto& names = builtin_template_names();
-  return std::find(names.begin(), names.end(), spec) != names.end();
+  return std::find(names.begin(), names.end(), spec) != names.end() || templates::find_garment(spec) != nullptr;
 }
 
 TriMesh load_template(const std::string& spec) {

@@ -15,12 +15,14 @@ namespace gg {
 // Names of the built-in templates: tshirt, tank-top, dress, skirt, trousers.
 const std::vector<std::string>& builtin_template_names();
 
-// Whether `spec` names a built-in template.
+// Whether `spec` names a built-in template: one of the names above or a garment of the sewn
+// library (gg/templates/garment_library.h: t-shirt, open-jacket, pants, ...).
 bool is_builtin_template(const std::string& spec);
 
 // The built-in template `name` (about 5K faces), in metres with its real-world size (Y up, front
 // +Z): tshirt 0.7 m tall, tank-top, dress, skirt 0.6 m, trousers 1.0 m (gg/mesh/garment_shapes.h
-// gives each). Throws InvalidInputError for an unknown name.
+// gives each), or a library garment at its default measurements sewn at a 2 cm particle distance.
+// Throws InvalidInputError for an unknown name.
 TriMesh builtin_template(const std::string& name);
 
 // A built-in template by name, or else the mesh file at `spec`.
