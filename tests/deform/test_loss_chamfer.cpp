@@ -207,3 +207,46 @@ TEST(ChamferLoss, RejectsBadInput) {
   loss.set_protected_faces(std::vector<bool>(3, false));
   EXPECT_THROW(loss.evaluate(m.V, m.F, s, {}, nullptr), gg::InvalidInputError);
 }
+
+TEST(ChamferLoss, HintsChangeNeitherValueNorGradient) {
+  // Hints only bound the nearest-neighbour searches: good ones (the previous evaluation's),
+  // arbitrary ones and lists of the wrong length all give the unhinted value and gradient.
+  const gg::TriMesh m = gg::make_icosphere(1.0, 2);
+  const MatX3d V = gg::test::jitter(m.V, 0.05, 21);
+  gg::Rng rng(5);
+  const auto s = gg::sample_surface(V, m.F, 500, rng);
+  gg::Rng rq(6);
+  const auto guide = gg::sample_surface(gg::test::jitter(1.2 * m.V, 0.1, 7), m.F, 400, rq);
+  gg::ChamferLoss loss(guide.points);
+  const gg::ChamferWeights w{2.0, 3.0};
+  MatX3d G0;
+  const auto v0 = loss.evaluate(V, m.F, s, w, &G0);
+
+  gg::ChamferHints hints;
+  MatX3d G1;
+  const auto v1 = loss.evaluate(V, m.F, s, w, &G1, &hints);  // empty hints: filled
+  ASSERT_EQ(hints.forward.size(), std::size_t(s.size()));
+  ASSERT_EQ(hints.reverse.size(), std::size_t(guide.points.rows()));
+  EXPECT_EQ(v1.forward, v0.forward);
+  EXPECT_EQ(v1.reverse, v0.reverse);
+  EXPECT_EQ(G1, G0);
+
+  // Moved a little: hints from the old positions against a fresh unhinted evaluation.
+  const MatX3d V2 = gg::test::jitter(V, 0.01, 22);
+  MatX3d Gref, Ghint;
+  const auto ref = loss.evaluate(V2, m.F, s, w, &Gref);
+  const auto hinted = loss.evaluate(V2, m.F, s, w, &Ghint, &hints);
+  EXPECT_DOUBLE_EQ(hinted.forward, ref.forward);
+  EXPECT_DOUBLE_EQ(hinted.reverse, ref.reverse);
+  EXPECT_LT((Ghint - Gref).cwiseAbs().maxCoeff(), 1e-12);
+
+  // Arbitrary (bad) hints, including out-of-range ones.
+  gg::ChamferHints bad;
+  bad.forward.assign(std::size_t(s.size()), 3u);
+  bad.reverse.assign(std::size_t(guide.points.rows()), 1000000u);
+  const auto vb = loss.evaluate(V2, m.F, s, w, nullptr, &bad);
+  EXPECT_DOUBLE_EQ(vb.forward, ref.forward);
+  EXPECT_DOUBLE_EQ(vb.reverse, ref.reverse);
+  const auto brute = brute_force(s.points, guide.points, s.face, {});
+  EXPECT_NEAR(v0.forward, brute.forward, 1e-12);
+}

@@ -94,6 +94,20 @@ TEST(Generate, PhotoToGarmentInTheImageFrame) {
   EXPECT_LT(report["fit"]["texture_mae"].get<double>(), 0.15);
   EXPECT_EQ(result.texture_path.filename(), "texture.png");
 
+  // Per-stage wall times: every stage, none negative, together no more than the deformation's
+  // own total plus the rest (the deformation stage includes deform_to_guide's total).
+  const auto& st = report["stage_timings_s"];
+  for (const char* s : {"segmentation", "template", "guide", "deformation", "texture", "placement",
+                        "fit_measures", "export"}) {
+    ASSERT_TRUE(st.contains(s)) << s;
+    EXPECT_GE(st[s].get<double>(), 0.0) << s;
+  }
+  EXPECT_GE(st["deformation"].get<double>(), report["timings_s"]["total"].get<double>());
+  EXPECT_GT(st["export"].get<double>(), 0.0);
+  // The convergence stop is on for generate: the report says whether it converged.
+  EXPECT_TRUE(report.contains("converged"));
+  EXPECT_TRUE(report["convergence_phases"].is_array());
+
   // Metres and the placement: the 0.7 m built-in T-shirt stays T-shirt sized, standing on y = 0
   // with its vertical axis at x = z = 0.
   const Eigen::RowVector3d lo = result.V.colwise().minCoeff(), hi = result.V.colwise().maxCoeff();

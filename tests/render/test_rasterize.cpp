@@ -197,6 +197,13 @@ TEST(Rasterize, DepthPicksTheFrontSurface) {
   EXPECT_GE(u, 0.0);
   EXPECT_GE(v, 0.0);
   EXPECT_LE(u + v, 1.0);
+
+  // Without barycentrics: the same triangles and depths, no bary buffer.
+  RasterOutput ids;
+  r.rasterize(clip_positions(sphere.V, cam), sphere.F, 64, 64, &ids, /*barycentrics=*/false);
+  EXPECT_EQ(ids.tri, out.tri);
+  EXPECT_EQ(ids.depth, out.depth);
+  EXPECT_TRUE(ids.bary.empty());
 }
 
 TEST(Interpolate, BackwardIsTheAdjoint) {

@@ -282,6 +282,21 @@ TEST(RenderLoss2D, SilhouetteLossGradientMatchesFiniteDifferences) {
   RenderImage bad = mask;
   bad.width = 64;
   EXPECT_THROW(loss.silhouette_loss(m.V, cam, bad, nullptr), InvalidInputError);
+
+  // IoU: against its own hard silhouette 1, against an empty mask 0, in between for the ellipse.
+  double iou = -1.0;
+  loss.silhouette_loss(m.V, cam, mask, nullptr, &iou);
+  EXPECT_GT(iou, 0.0);
+  EXPECT_LT(iou, 1.0);
+  MeshRenderer r(m.F);
+  const TargetView own = r.render(m.V, cam);
+  RenderImage hard = own.alpha;
+  for (double& a : hard.data) a = a > 0.5 ? 1.0 : 0.0;
+  loss.silhouette_loss(m.V, cam, hard, nullptr, &iou);
+  EXPECT_DOUBLE_EQ(iou, 1.0);
+  RenderImage empty{128, 128, 1, std::vector<double>(128 * 128, 0.0)};
+  loss.silhouette_loss(m.V, cam, empty, nullptr, &iou);
+  EXPECT_DOUBLE_EQ(iou, 0.0);
 }
 
 TEST(RenderLoss2D, BitwiseIdenticalWithOneAndTwoThreads) {

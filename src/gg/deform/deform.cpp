@@ -11,6 +11,7 @@
 #include "gg/core/log.h"
 #include "gg/core/rng.h"
 #include "gg/deform/adam.h"
+#include "gg/deform/convergence.h"
 #include "gg/geometry/align.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/losses/chamfer_loss.h"
@@ -124,7 +125,8 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     protected_faces = rim_faces(int(V0.rows()), F, loops, 2);
   }
   objective.add(std::make_unique<ChamferTerm>(
-      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples}, std::move(protected_faces)));
+      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples, cfg.guide_resample_every,
+                                  cfg.mesh_resample_every}, std::move(protected_faces)));
   objective.add(std::make_unique<LaplacianLoss>(V0, F));
   objective.add(std::make_unique<TriangleLoss>(V0, F));
   if (!loops.empty()) objective.add(std::make_unique<OpeningLoss>(V0, loops));
@@ -141,8 +143,17 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     RenderLossOptions bank_opts = ropts;
     bank_opts.views = std::max(48, cfg.views);
     const std::vector<Camera> cams = RenderLoss2D(GF, bank_opts).sample_views(cam_rng);
-    for (const Camera& cam : cams) bank.push_back(render_target_view(G, GF, cam, ropts.render));
-    objective.add(std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank)));
+    std::vector<TargetView> coarse_bank;
+    const bool coarse = cfg.coarse_view_size > 0 && cfg.stop_window > 0;
+    MeshRenderer guide_renderer(GF);  // one edge topology of the guide for every view
+    for (const Camera& cam : cams) {
+      bank.push_back(guide_renderer.render(G, cam, ropts.render));
+      if (!coarse) continue;
+      Camera small = cam;
+      small.width = small.height = cfg.coarse_view_size;
+      coarse_bank.push_back(guide_renderer.render(G, small, ropts.render));
+    }
+    objective.add(std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank), std::move(coarse_bank)));
     objective.add_seconds("guide_views", seconds_since(t0));
   }
   if (silhouette) {
@@ -223,6 +234,29 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   for (auto& term : extra_terms) objective.add(std::move(term));
   Rng rng(cfg.seed);
 
+  // Convergence stop: phase 0 at full Chamfer weight, phase 1 the decay, phase 2 at the final
+  // weight. The decay starts at cd_decay_start or when phase 0 converges, whichever is first.
+  const bool stop_on_convergence = cfg.stop_window > 0;
+  ConvergenceMonitor monitor({.window = cfg.stop_window,
+                              .rel_change = cfg.stop_rel_change,
+                              .iou_change = cfg.stop_iou_change,
+                              .min_iterations = cfg.stop_min_iterations});
+  auto decay_start = std::make_shared<int>(-1);
+  MultiViewRenderTerm* render_term = nullptr;  // coarse views until phase 0 ends
+  for (const auto& term : objective.terms())
+    if (auto* r = dynamic_cast<MultiViewRenderTerm*>(term.get())) render_term = r;
+  if (stop_on_convergence) {
+    const double final_factor = cfg.cd_decay_final;
+    const int length = cfg.cd_decay_length;
+    auto schedule = [decay_start, final_factor, length](int it) {
+      if (*decay_start < 0 || it < *decay_start) return 1.0;
+      if (length <= 0) return final_factor;
+      const double u = std::clamp(double(it - *decay_start) / double(length), 0.0, 1.0);
+      return 1.0 + (final_factor - 1.0) * u;
+    };
+    for (const char* name : {"cd", "cdrev"}) objective.weights().set_schedule(name, schedule);
+  }
+
   // --- optimisation ------------------------------------------------------------------------
   const Eigen::Index nF = deformer.num_faces();
   Eigen::MatrixXd P(3 * nF + 1, 3);  // stacked Jacobians and the translation row
@@ -283,6 +317,35 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
     if (on_iteration) on_iteration(log, V, F);
+
+    if (stop_on_convergence) {
+      const auto iou_it = log.terms.find("sil_iou");
+      const double iou = iou_it == log.terms.end() ? std::numeric_limits<double>::quiet_NaN() : iou_it->second;
+      const bool decaying = *decay_start >= 0;
+      const bool decayed = decaying && it + 1 >= *decay_start + cfg.cd_decay_length;
+      if (!decaying) {
+        if (monitor.add(total, iou) || it + 1 >= cfg.cd_decay_start) {
+          result.convergence.push_back(
+              {it + 1, monitor.converged() ? "converged at full Chamfer weight: " + monitor.describe()
+                                           : "reached cd_decay_start"});
+          *decay_start = it + 1;
+          monitor.restart();
+          if (render_term) render_term->use_coarse(false);
+        }
+      } else if (decayed) {
+        if (monitor.add(total, iou)) {
+          result.convergence.push_back({it + 1, "converged at the final Chamfer weight: " + monitor.describe()});
+          result.converged = true;
+          result.stop_reason = fmt::format("converged at iteration {} of at most {} ({})", it + 1,
+                                           cfg.iterations, monitor.describe());
+          break;
+        }
+      }
+    }
+  }
+  if (stop_on_convergence && !result.converged && !result.failed_numerically &&
+      result.iterations_run == cfg.iterations) {
+    result.stop_reason = fmt::format("completed {} iterations (the upper bound) before converging", cfg.iterations);
   }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {

@@ -38,6 +38,15 @@ struct DeformResult {
   std::vector<IterationLog> history;
   std::string stop_reason;
   int iterations_run = 0;
+  // With the convergence stop on (DeformConfig::stop_window > 0): true when the run ended on its
+  // test rather than at the upper bound, and the phase changes with the iteration they happened
+  // after and why.
+  bool converged = false;
+  struct PhaseChange {
+    int iteration = 0;
+    std::string reason;
+  };
+  std::vector<PhaseChange> convergence;
   int rollbacks = 0;
   // True when the run stopped because non-finite values came back after every rollback: V is
   // then the best iterate, not a converged result, and commands refuse to publish it (exit 3).

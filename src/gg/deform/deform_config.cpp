@@ -100,6 +100,14 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "seed") read_field(j, "seed", c.seed, source);
     else if (key == "cd_decay_start") read_field(j, "cd_decay_start", c.cd_decay_start, source);
     else if (key == "cd_decay_final") read_field(j, "cd_decay_final", c.cd_decay_final, source);
+    else if (key == "guide_resample_every") read_field(j, "guide_resample_every", c.guide_resample_every, source);
+    else if (key == "mesh_resample_every") read_field(j, "mesh_resample_every", c.mesh_resample_every, source);
+    else if (key == "coarse_view_size") read_field(j, "coarse_view_size", c.coarse_view_size, source);
+    else if (key == "stop_window") read_field(j, "stop_window", c.stop_window, source);
+    else if (key == "stop_rel_change") read_field(j, "stop_rel_change", c.stop_rel_change, source);
+    else if (key == "stop_iou_change") read_field(j, "stop_iou_change", c.stop_iou_change, source);
+    else if (key == "stop_min_iterations") read_field(j, "stop_min_iterations", c.stop_min_iterations, source);
+    else if (key == "cd_decay_length") read_field(j, "cd_decay_length", c.cd_decay_length, source);
     else if (key == "protect_openings") read_field(j, "protect_openings", c.protect_openings, source);
     else if (key == "views") read_field(j, "views", c.views, source);
     else if (key == "view_size") read_field(j, "view_size", c.view_size, source);
@@ -125,6 +133,15 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: need views >= 1 and view_size >= 16", source));
   if (c.cd_decay_start < 0 || !(c.cd_decay_final >= 0.0))
     throw InvalidInputError(fmt::format("{}: need cd_decay_start >= 0 and cd_decay_final >= 0", source));
+  if (c.guide_resample_every < 0 || c.mesh_resample_every < 1 ||
+      (c.coarse_view_size != 0 && c.coarse_view_size < 16))
+    throw InvalidInputError(fmt::format(
+        "{}: need guide_resample_every >= 0, mesh_resample_every >= 1 and coarse_view_size 0 or >= 16", source));
+  if (c.stop_window < 0 || c.stop_min_iterations < 0 || c.cd_decay_length < 0 ||
+      !(c.stop_rel_change >= 0.0) || !(c.stop_iou_change >= 0.0))
+    throw InvalidInputError(fmt::format(
+        "{}: need stop_window, stop_min_iterations, cd_decay_length, stop_rel_change and stop_iou_change >= 0",
+        source));
   if (!(c.rollback_lr_factor > 0.0 && c.rollback_lr_factor < 1.0) || c.max_rollbacks < 0)
     throw InvalidInputError(fmt::format("{}: need 0 < rollback_lr_factor < 1 and max_rollbacks >= 0", source));
   return c;
@@ -140,6 +157,14 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["weights"] = c.weights;
   j["cd_decay_start"] = c.cd_decay_start;
   j["cd_decay_final"] = c.cd_decay_final;
+  j["guide_resample_every"] = c.guide_resample_every;
+  j["mesh_resample_every"] = c.mesh_resample_every;
+  j["coarse_view_size"] = c.coarse_view_size;
+  j["stop_window"] = c.stop_window;
+  j["stop_rel_change"] = c.stop_rel_change;
+  j["stop_iou_change"] = c.stop_iou_change;
+  j["stop_min_iterations"] = c.stop_min_iterations;
+  j["cd_decay_length"] = c.cd_decay_length;
   j["protect_openings"] = c.protect_openings;
   j["views"] = c.views;
   j["view_size"] = c.view_size;

@@ -15,8 +15,10 @@ namespace gg {
 struct DeformConfig {
   int iterations = 1000;
   double learning_rate = 5e-3;  // Adam step on the Jacobians and the translation
-  int mesh_samples = 8000;      // surface samples on the deformed mesh, resampled every iteration
-  int guide_samples = 8000;     // surface samples on the guide, resampled every iteration
+  int mesh_samples = 8000;      // surface samples on the deformed mesh
+  int guide_samples = 8000;     // surface samples on the guide, resampled every
+  int guide_resample_every = 1; // ... this many iterations (0: drawn once, one KD-tree per run)
+  int mesh_resample_every = 1;  // mesh samples (face, barycentrics) redrawn every this many iterations
   std::uint64_t seed = 1;
 
   // Loss weights by name: cd (mesh -> guide Chamfer), cdrev (guide -> mesh Chamfer), lap
@@ -33,6 +35,17 @@ struct DeformConfig {
   int cd_decay_start = 500;
   double cd_decay_final = 0.25;
 
+  // Convergence stop (gg/deform/convergence.h; stop_window 0 = off, every run is `iterations`
+  // long). With it on, `iterations` is an upper bound; the Chamfer decay starts at cd_decay_start
+  // or as soon as the run has converged at full Chamfer weight, whichever is first, and reaches
+  // cd_decay_final after cd_decay_length iterations; the run ends when it has converged again at
+  // the final weight. The report's stop_reason says which test ended it.
+  int stop_window = 0;
+  double stop_rel_change = 0.005;  // relative decrease of the mean total loss per window
+  double stop_iou_change = 0.002;  // change of the mean silhouette IoU per window
+  int stop_min_iterations = 100;   // iterations of each phase before its first test
+  int cd_decay_length = 150;
+
   // Skip guide samples whose nearest mesh point lies on a face touching an opening's rim (they
   // belong to the guide's caps over neck, sleeves and hem).
   bool protect_openings = true;
@@ -40,6 +53,10 @@ struct DeformConfig {
   // 2D supervision: views per iteration and their resolution.
   int views = 4;
   int view_size = 256;
+  // Coarse to fine (only with the convergence stop on; 0 = off): until the run first converges
+  // at full Chamfer weight, the 2D views are rendered at this size instead of view_size (from a
+  // second bank of guide renders from the same cameras).
+  int coarse_view_size = 0;
 
   // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by
   // `rollback_lr_factor`, at most `max_rollbacks` times.

@@ -21,6 +21,12 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   j["output"] = inspect_mesh(result);
   j["stop_reason"] = r.stop_reason;
   j["iterations_run"] = r.iterations_run;
+  if (config.stop_window > 0) {
+    j["converged"] = r.converged;
+    j["convergence_phases"] = nlohmann::json::array();
+    for (const auto& c : r.convergence)
+      j["convergence_phases"].push_back({{"after_iteration", c.iteration}, {"reason", c.reason}});
+  }
   j["rollbacks"] = r.rollbacks;
   j["preparation"] = r.preparation;
   j["solver"] = r.solver;
@@ -44,7 +50,7 @@ std::string loss_plot_svg(const std::vector<IterationLog>& history) {
   std::map<std::string, PlotSeries> series;
   for (const IterationLog& log : history) {
     for (const auto& [name, value] : log.terms) {
-      if (name == "scale" || name == "skipped") continue;
+      if (name == "scale" || name == "skipped" || name == "sil_iou") continue;
       auto& s = series[name];
       s.name = name;
       s.values.resize(std::size_t(log.iteration), 0.0);

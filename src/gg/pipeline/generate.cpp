@@ -1,6 +1,7 @@
 #include "gg/pipeline/generate.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <system_error>
@@ -46,10 +47,21 @@ DeformConfig GenerateOptions::default_generate_config() {
   c.weights["sil"] = 2.0;
   c.weights["triag"] = 10.0;
   c.weights["lap"] = 5.0;
+  // Stop when converged (docs/PERFORMANCE.md, "generate end to end"): --iterations is the upper bound.
+  c.stop_window = 50;
+  // Coarse to fine: 128^2 views until the first convergence; the guide's samples drawn once (the
+  // garment's stay fresh every iteration: holding them for 10 cost IoU, docs/PERFORMANCE.md).
+  c.coarse_view_size = 128;
+  c.guide_resample_every = 0;
   return c;
 }
 
 namespace {
+
+using StageClock = std::chrono::steady_clock;
+double seconds_since(StageClock::time_point t0) {
+  return std::chrono::duration<double>(StageClock::now() - t0).count();
+}
 
 // Mean absolute error (RGB in [0, 1]) between the textured result rendered in the image's own
 // camera and the image, over the pixels inside both the garment mask and the render.
@@ -241,9 +253,16 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
     if (o.on_progress) o.on_progress({.stage = stage, .fraction = fraction});
   };
   GenerateResult g;
+  auto t0 = StageClock::now();
+  // Wall seconds of the stage that ran since the last call, under `name`.
+  auto lap = [&](const char* name) {
+    g.stage_seconds[name] = seconds_since(t0);
+    t0 = StageClock::now();
+  };
   stage_started("mask", 0.0);
   g.image = load_garment_image(o.image);
   g.mask = garment_mask(o, g.image);
+  lap("segmentation");
   stage_started("template", 0.04);
   g.templ = choose_template(o, g.mask.mask);
   check_has_shape(g.templ.mesh, o.template_spec);
@@ -261,14 +280,18 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
   } else if (o.texture_size < 0) {
     resolved.texture_size = 1024;
   }
+  lap("template");
   stage_started("guide", 0.08);
   g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
+  lap("guide");
   stage_started("deform", 0.12);
   g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
+  lap("deformation");
   const TriMesh& garment = g.deformation.garment;
   const PixelFromXy& A = g.guide.pixel_from_xy;
   if (resolved.texture_size > 0) stage_started("texture", 0.85);
   g.texture = texture_garment(resolved, garment, g.image, g.mask.mask, A, scratch);
+  lap("texture");
 
   // Stage 6: metres and the placement convention; the image camera follows the garment.
   const Eigen::RowVector3d ext = g.templ.mesh.V.colwise().maxCoeff() - g.templ.mesh.V.colwise().minCoeff();
@@ -283,6 +306,7 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
   placed_garment.V = apply_placement(g.placement, garment.V);
   g.garment = prepare_export_mesh(placed_garment);
   g.pixel_from_xy = placed_pixel_from_xy(A, g.placement);
+  lap("placement");
 
   // How well the result matches the picture, measured the way a user would: the placed (metric)
   // result drawn into the image through its pixel_from_xy against the garment mask, and the
@@ -294,6 +318,7 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
     g.fit["texture_mae"] =
         texture_reproduction_error(out, g.texture->texture, g.image.bgr, g.mask.mask, g.pixel_from_xy);
   }
+  lap("fit_measures");
   std::vector<std::string> w = g.mask.warnings;
   w.insert(w.end(), g.guide.warnings.begin(), g.guide.warnings.end());
   w.insert(w.end(), g.warnings.begin(), g.warnings.end());
@@ -339,11 +364,13 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
     for (const auto& [k, v] : density.items()) j["texture"][k] = v;
   }
   j["fit"] = g.fit;
+  j["stage_timings_s"] = g.stage_seconds;
   return j;
 }
 
 void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const GenerateResult& g,
                             nlohmann::json& report) {
+  const auto t_export = StageClock::now();
   const TriMesh& garment = g.garment.mesh;
   fs::create_directories(dir / "renders");
   write_png(g.mask.mask, dir / "mask.png");
@@ -400,10 +427,13 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
       assets.overlay = true;
     }
   }
+  double body_seconds = 0.0;
   if (!o.body.empty()) {
+    const auto t_body = StageClock::now();
     DrapeOptions d;
     d.body = o.body;
     report["body"] = fit_and_drape(garment, dir, d);
+    body_seconds = seconds_since(t_body);
     written.insert(written.end(), {"draped.obj", "body.obj"});
   }
   written.insert(written.end(), {"mask.png", "guide.obj", "input.png", "loss.svg", "renders/", "report.json", "report.html"});
@@ -417,6 +447,10 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
     assets.glb = read_text_file(dir / ".view.glb");
     fs::remove(dir / ".view.glb");
   }
+  // Export: every file but report.json and report.html, which carry this number; "body" when
+  // asked for is a stage of its own.
+  report["stage_timings_s"]["export"] = seconds_since(t_export) - body_seconds;
+  if (!o.body.empty()) report["stage_timings_s"]["body"] = body_seconds;
   write_text_file(dir / "report.json", report.dump(2) + "\n");
   write_text_file(dir / "report.html", report_html(report, assets));
 }

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -136,6 +137,9 @@ struct GenerateResult {
   PixelFromXy pixel_from_xy = PixelFromXy::Zero();
   nlohmann::json fit;  // silhouette_iou (placed garment through pixel_from_xy) and texture_mae
   std::vector<std::string> warnings;
+  // Wall seconds per stage: segmentation (image + mask), template, guide, deformation, texture,
+  // placement (metres, export mesh), fit_measures; write_generate_outputs adds export.
+  std::map<std::string, double> stage_seconds;
 };
 
 // Runs stages 1-6 and measures the fit; writes nothing but scratch files under `scratch`.

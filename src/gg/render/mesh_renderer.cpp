@@ -18,7 +18,7 @@ const std::vector<double>& MeshRenderer::forward(const Eigen::Ref<const MatX3d>&
   camera_ = camera;
   options_ = options;
   clip_ = clip_positions(V, camera);
-  rasterizer_.rasterize(clip_, F_, camera.width, camera.height, &rast_);
+  rasterizer_.rasterize(clip_, F_, camera.width, camera.height, &rast_, /*barycentrics=*/false);
   shade_ = shade_faces(V, F_, camera, options.shading);
   const std::size_t np = rast_.num_pixels();
   color_.resize(2 * np);

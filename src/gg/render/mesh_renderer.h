@@ -62,6 +62,7 @@ class MeshRenderer {
   TargetView render(const Eigen::Ref<const MatX3d>& V, const Camera& camera,
                     const RenderOptions& options = {});
 
+  // The last forward's triangle ids and depths (flat shading needs no barycentrics: bary is empty).
   const RasterOutput& raster() const { return rast_; }
   const MatX4d& clip() const { return clip_; }
   const MatX3i& faces() const { return F_; }

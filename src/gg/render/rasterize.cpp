@@ -44,7 +44,7 @@ inline void eval_bary(const Eigen::Vector4d* p, double nx, double ny, BaryEval* 
 }  // namespace
 
 void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-                           int width, int height, RasterOutput* out) {
+                           int width, int height, RasterOutput* out, bool barycentrics) {
   if (width < 1 || height < 1) throw InvalidInputError("rasterize: image size must be positive");
   const int nf = static_cast<int>(F.rows());
   setup_.resize(nf);
@@ -122,7 +122,7 @@ void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Re
   const std::size_t np = std::size_t(width) * height;
   out->tri.assign(np, -1);
   out->depth.assign(np, std::numeric_limits<double>::infinity());
-  out->bary.resize(2 * np);
+  out->bary.clear();
 
   parallel_for(bins_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t bi = b; bi < e; ++bi) {
@@ -154,7 +154,9 @@ void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Re
     }
   }, 1);
 
+  if (!barycentrics) return;
   // Barycentrics of the winners only.
+  out->bary.resize(2 * np);
   parallel_for(height, [&](std::size_t b, std::size_t e) {
     BaryEval be;
     Eigen::Vector4d p[3];

@@ -40,9 +40,10 @@ class Rasterizer {
   explicit Rasterizer(int tile_size = 32) : tile_size_(tile_size) {}
 
   // clip: #V by 4 clip-space positions; F: #F by 3 indices into clip (the position index buffer,
-  // never one split at UV seams).
+  // never one split at UV seams). barycentrics = false leaves out->bary empty (for callers that
+  // need only the triangle ids and depths, such as flat shading; rasterize_backward needs them).
   void rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-                 int width, int height, RasterOutput* out);
+                 int width, int height, RasterOutput* out, bool barycentrics = true);
 
   // Backward of rasterize. d_bary: 2 per pixel (dL/du, dL/dv); d_depth: 1 per pixel or empty.
   // Adds dL/dclip to *d_clip (#V by 4, must be sized by the caller).

@@ -39,11 +39,12 @@ double RenderLoss2D::value_and_grad(const Eigen::Ref<const MatX3d>& V,
   }
   while (renderers_.size() < K) renderers_.push_back(renderers_.front());
   grads_.resize(K);
+  d_images_.resize(K);
   std::vector<double> values(K, 0.0);
   const double aw = options_.alpha_weight;
   parallel_for(K, [&](std::size_t b, std::size_t e) {
-    std::vector<double> d_img;
     for (std::size_t k = b; k < e; ++k) {
+      std::vector<double>& d_img = d_images_[k];
       const TargetView& t = targets[k];
       MeshRenderer& r = renderers_[k];
       const std::vector<double>& img = r.forward(V, t.camera, options_.render);
@@ -81,19 +82,26 @@ double RenderLoss2D::value_and_grad(const Eigen::Ref<const MatX3d>& V,
 }
 
 double RenderLoss2D::silhouette_loss(const Eigen::Ref<const MatX3d>& V, const Camera& camera,
-                                     const RenderImage& mask, MatX3d* grad) {
+                                     const RenderImage& mask, MatX3d* grad, double* iou) {
   check_image(mask, camera, 1, "mask");
   MeshRenderer& r = renderers_.front();
   const std::vector<double>& img = r.forward(V, camera, options_.render);
   const std::size_t np = std::size_t(camera.width) * camera.height;
   const double inv = 1.0 / double(np);
-  std::vector<double> d_img(2 * np, 0.0);
+  if (d_images_.empty()) d_images_.resize(1);
+  std::vector<double>& d_img = d_images_.front();
+  d_img.assign(2 * np, 0.0);
   double sum = 0.0;
+  std::size_t both = 0, either = 0;
   for (std::size_t p = 0; p < np; ++p) {
-    const double d = img[2 * p + 1] - mask.data[p];
+    const double a = img[2 * p + 1], m = mask.data[p];
+    const double d = a - m;
     sum += std::abs(d);
     d_img[2 * p + 1] = sign(d) * inv;
+    both += (a > 0.5) && (m > 0.5);
+    either += (a > 0.5) || (m > 0.5);
   }
+  if (iou) *iou = either == 0 ? 1.0 : double(both) / double(either);
   if (grad) {
     grad->setZero(V.rows(), 3);
     r.backward(V, d_img, grad);

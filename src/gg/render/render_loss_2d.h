@@ -39,9 +39,10 @@ class RenderLoss2D {
                         MatX3d* dE_dV);
 
   // E = mean over pixels of |alpha - mask| for a 1-channel mask of camera.width x camera.height
-  // (values in [0, 1]). Writes dE/dV when grad is not null.
+  // (values in [0, 1]). Writes dE/dV when grad is not null, and when iou is not null the IoU of
+  // the pixels with alpha > 1/2 and those with mask > 1/2 (1 when both sets are empty).
   double silhouette_loss(const Eigen::Ref<const MatX3d>& V, const Camera& camera,
-                         const RenderImage& mask, MatX3d* grad);
+                         const RenderImage& mask, MatX3d* grad, double* iou = nullptr);
 
   const RenderLossOptions& options() const { return options_; }
 
@@ -49,6 +50,7 @@ class RenderLoss2D {
   RenderLossOptions options_;
   std::vector<MeshRenderer> renderers_;  // one per concurrent view, sharing the topology
   std::vector<MatX3d> grads_;
+  std::vector<std::vector<double>> d_images_;  // dE/d(shade, alpha) per view, kept between calls
 };
 
 }  // namespace gg

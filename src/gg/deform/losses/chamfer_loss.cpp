@@ -35,18 +35,32 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
 constexpr std::size_t kLeafSize = 10;
 constexpr std::size_t kQueryGrain = 512;
 
-// For every row of `queries`, the index of and squared distance to its nearest point in `tree`.
-// Each query is independent, so the result does not depend on the thread count.
-void nearest_all(const KdTree& tree, const RowPoints& queries, std::vector<std::uint32_t>& idx,
+// For every row of `queries`, the index of and squared distance to its nearest point in `tree`
+// (built over `points`). hint: empty, or one index into `points` per query whose distance seeds
+// the search's bound (the result is still the nearest point; a good hint, such as the previous
+// iteration's neighbour, lets the search skip most of the tree). Each query is independent, so
+// the result does not depend on the thread count.
+void nearest_all(const KdTree& tree, const RowPoints& points, const RowPoints& queries,
+                 const std::vector<std::uint32_t>& hint, std::vector<std::uint32_t>& idx,
                  std::vector<double>& d2) {
   const std::size_t n = static_cast<std::size_t>(queries.rows());
+  const bool hinted = hint.size() == n;
   idx.resize(n);
   d2.resize(n);
   parallel_for(
       n,
       [&](std::size_t b, std::size_t e) {
+        const nanoflann::SearchParams params;
         for (std::size_t i = b; i < e; ++i) {
-          tree.knnSearch(queries.data() + 3 * i, 1, &idx[i], &d2[i]);
+          const double* q = queries.data() + 3 * i;
+          nanoflann::KNNResultSet<double, std::uint32_t> result(1);
+          result.init(&idx[i], &d2[i]);
+          if (hinted && hint[i] < static_cast<std::uint32_t>(points.rows())) {
+            const double* p = points.data() + 3 * std::size_t(hint[i]);
+            const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+            result.addPoint(dx * dx + dy * dy + dz * dz, hint[i]);
+          }
+          tree.findNeighbors(result, q, params);
         }
       },
       kQueryGrain);
@@ -90,7 +104,8 @@ void ChamferLoss::set_protected_faces(std::vector<bool> mask) { protected_ = std
 
 ChamferValue ChamferLoss::evaluate(const Eigen::Ref<const MatX3d>& V,
                                    const Eigen::Ref<const MatX3i>& F, const SurfaceSamples& samples,
-                                   const ChamferWeights& w, MatX3d* grad) const {
+                                   const ChamferWeights& w, MatX3d* grad,
+                                   ChamferHints* hints) const {
   if (!guide_) throw InvalidInputError("chamfer_loss: no guide points set");
   const Eigen::Index n = samples.face.size();
   if (n == 0) throw InvalidInputError("chamfer_loss: no mesh samples");
@@ -114,15 +129,16 @@ ChamferValue ChamferLoss::evaluate(const Eigen::Ref<const MatX3d>& V,
   }
 
   // Forward: mesh samples -> guide tree.
+  static const std::vector<std::uint32_t> kNoHints;
   std::vector<std::uint32_t> nn_fwd, nn_rev;
   std::vector<double> d_fwd, d_rev;
-  nearest_all(*guide_->tree, P, nn_fwd, d_fwd);
+  nearest_all(*guide_->tree, Q, P, hints ? hints->forward : kNoHints, nn_fwd, d_fwd);
 
   // Reverse: guide samples -> tree over the current mesh samples.
   PointCloud mesh_cloud;
   mesh_cloud.pts = &P;
   KdTree mesh_tree(3, mesh_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
-  nearest_all(mesh_tree, Q, nn_rev, d_rev);
+  nearest_all(mesh_tree, P, Q, hints ? hints->reverse : kNoHints, nn_rev, d_rev);
 
   ChamferValue out;
   double sum_fwd = 0.0;
@@ -139,6 +155,10 @@ ChamferValue ChamferLoss::evaluate(const Eigen::Ref<const MatX3d>& V,
     sum_rev += d_rev[js];
   }
   out.forward = sum_fwd / static_cast<double>(n);
+  if (hints) {
+    hints->forward = nn_fwd;
+    hints->reverse = nn_rev;
+  }
   out.reverse = sum_rev / static_cast<double>(m);
 
   if (grad) {

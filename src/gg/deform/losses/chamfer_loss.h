@@ -5,6 +5,7 @@
 // (one direction alone lets a template shrink; see docs on the deformation stage).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -19,6 +20,15 @@ struct ChamferValue {
   double forward = 0.0;  // cd    = mean over mesh samples p of |p - nn_guide(p)|^2
   double reverse = 0.0;  // cdrev = mean over guide samples q of |q - nn_mesh(q)|^2 (skipped -> 0)
   int num_skipped = 0;   // guide samples left out of cdrev by the opening protection
+};
+
+// Nearest neighbours of the previous evaluation, used to seed the searches of the next one:
+// forward[i] an index into the guide points for mesh sample i, reverse[j] an index into the mesh
+// samples for guide point j. Any in-range index is a valid hint (it only bounds the search), so
+// hints stay correct when samples change; they save time while the samples are the same ones.
+// Lists of the wrong length are ignored.
+struct ChamferHints {
+  std::vector<std::uint32_t> forward, reverse;
 };
 
 struct ChamferWeights {
@@ -59,11 +69,14 @@ class ChamferLoss {
   // recomputed from V, so fixed samples may be reused at different V. Returns both terms
   // separately. If grad != nullptr it is resized to #V by 3 and set to
   // d(w.forward * cd + w.reverse * cdrev)/dV, with the nearest-neighbour assignment held fixed
-  // (exact almost everywhere). Deterministic for any thread count.
+  // (exact almost everywhere). Deterministic for any thread count. hints: when not null, read
+  // to seed the nearest-neighbour searches and overwritten with this evaluation's neighbours
+  // (the values do not depend on the hints, up to ties between equally near points).
   // Throws InvalidInputError when no guide points are set, the samples are empty, or the
   // protected-face mask does not have #F entries.
   ChamferValue evaluate(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
-                        const SurfaceSamples& samples, const ChamferWeights& w, MatX3d* grad) const;
+                        const SurfaceSamples& samples, const ChamferWeights& w, MatX3d* grad,
+                        ChamferHints* hints = nullptr) const;
 
  private:
   struct GuideIndex;

@@ -1,5 +1,7 @@
-// The Chamfer term of the deformation objective: fresh surface samples on the guide and on the
-// deforming mesh at every evaluation (drawn from the run's random stream, guide first), then
+// The Chamfer term of the deformation objective: surface samples on the deforming mesh drawn every
+// `mesh_resample_every` evaluations, on the guide every `guide_resample_every` (drawn
+// from the run's random stream, guide first; the guide does not move, so its KD-tree is rebuilt
+// only when its samples change), then
 // ChamferLoss with the two directions weighted separately ("cd" mesh -> guide, "cdrev" guide ->
 // mesh; both follow the Chamfer schedule when the objective's weights carry one).
 #pragma once
@@ -12,6 +14,11 @@ namespace gg {
 struct ChamferTermOptions {
   int mesh_samples = 8000;
   int guide_samples = 8000;
+  // Guide samples (and their KD-tree) are drawn anew every this many evaluations; 0 = only once.
+  int guide_resample_every = 1;
+  // Mesh samples (faces and barycentric coordinates; their points follow V) are drawn anew every
+  // this many evaluations. The previous evaluation's nearest neighbours seed the searches.
+  int mesh_resample_every = 1;
 };
 
 // A LossTerm named "chamfer" over positions with the weights "cd" and "cdrev"; logs both
@@ -32,6 +39,9 @@ class ChamferTerm : public LossTerm {
   MatX3i GF_, F_;
   ChamferTermOptions options_;
   ChamferLoss chamfer_;
+  long evaluations_ = 0;
+  SurfaceSamples mesh_samples_;
+  ChamferHints hints_;
 };
 
 }  // namespace gg

@@ -17,8 +17,15 @@ namespace gg {
 class MultiViewRenderTerm : public WeightedLossTerm {
  public:
   // F: #F by 3 faces of the deforming mesh; bank: guide renders (TargetView, at least one).
+  // coarse_bank: empty, or renders of the same cameras at a smaller size, used instead of `bank`
+  // while use_coarse(true) (coarse to fine; the draws from the random stream are the same).
   MultiViewRenderTerm(const Eigen::Ref<const MatX3i>& F, const RenderLossOptions& options,
-                      std::vector<TargetView> bank);
+                      std::vector<TargetView> bank, std::vector<TargetView> coarse_bank = {});
+
+  // Switches between the coarse and the full-size bank (true needs a coarse bank). Starts coarse
+  // when there is one.
+  void use_coarse(bool coarse);
+  bool coarse() const { return coarse_; }
 
  protected:
   // Needs state.rng (InvalidInputError otherwise).
@@ -26,11 +33,13 @@ class MultiViewRenderTerm : public WeightedLossTerm {
 
  private:
   RenderLoss2D loss_;
-  std::vector<TargetView> bank_;
+  std::vector<TargetView> bank_, coarse_bank_;
+  bool coarse_ = false;
 };
 
 // A LossTerm named "sil" over positions: RenderLoss2D::silhouette_loss against `mask`
-// (1 channel, camera.width x camera.height, values in [0, 1]) in `camera`.
+// (1 channel, camera.width x camera.height, values in [0, 1]) in `camera`. Logs the silhouette
+// IoU of the render against the mask as the diagnostic "sil_iou" (the convergence stop reads it).
 class SilhouetteTerm : public WeightedLossTerm {
  public:
   SilhouetteTerm(const Eigen::Ref<const MatX3i>& F, const RenderLossOptions& options,
