@@ -76,7 +76,7 @@ TEST(DeformConfig, EveryKeyRoundTripsThroughJson) {
     if (value.is_boolean()) {
       value = !value.get<bool>();
     } else if (value.is_number_unsigned() || value.is_number_integer()) {
-      value = value.get<std::int64_t>() + 3;
+      value = value.get<std::int64_t>() + 16;  // sizes stay valid (0 or >= 16 where 0 means off)
     } else if (value.is_number_float()) {
       // Stay inside every documented range (factors in (0, 1), rates and weights positive).
       value = value.get<double>() * 0.75;
