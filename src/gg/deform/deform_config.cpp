@@ -142,6 +142,7 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
         "{}: need guide_resample_every >= 0, mesh_resample_every >= 1 and coarse_view_size 0 or >= 16", source));
   if (c.stop_window < 0 || c.stop_min_iterations < 0 || c.cd_decay_length < 0 ||
       !(c.stop_rel_change >= 0.0) || !(c.stop_iou_change >= 0.0))
+    throw InvalidInputError(fmt::format(
         "{}: need stop_window, stop_min_iterations, cd_decay_length, stop_rel_change and stop_iou_change >= 0",
         source));
   if (!(c.rollback_lr_factor > 0.0 && c.rollback_lr_factor < 1.0) || c.max_rollbacks < 0)
