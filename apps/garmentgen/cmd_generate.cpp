@@ -96,7 +96,14 @@ void register_generate(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "generate", "Image (+ template) -> simulation-ready 3D garment in the image's frame");
-  cmd->add_option("--image", a->image, "Garment picture (PNG/JPEG; alpha used as mask)")->required();
+  auto* img = cmd->add_option("--image", a->image, "Garment picture (PNG/JPEG; alpha used as mask)");
+  cmd->add_option("--image-cmd", a->o.image_cmd,
+                  "Text -> picture program instead of --image, e.g. \"gen.py {prompt} {out}\" (needs "
+                  "--prompt; docs/PLUGINS.md)")
+      ->excludes(img);
+  cmd->add_option("--image-timeout", a->o.image_timeout_s, "Seconds before --image-cmd is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
   auto* m = cmd->add_option("--mask", a->mask, "Garment mask image (> 127 inside)");
   cmd->add_option("--mask-cmd", a->o.mask_cmd,
                   "External segmenter writing a mask PNG, e.g. \"rembg i {image} {out}\" (run "
@@ -130,7 +137,25 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--painter-timeout", a->o.painter_timeout_s, "Seconds before one --painter-cmd run is killed")
       ->capture_default_str()
       ->check(positive_finite());
-  cmd->add_option("--prompt", a->o.prompt, "Text prompt passed to the painter")->capture_default_str();
+  auto* prompt = cmd->add_option("--prompt", a->o.prompt,
+                                 "Text prompt for --image-cmd and the painter (default: the caption from "
+                                 "--caption-cmd, else \"a garment\")");
+  cmd->add_option("--caption-cmd", a->o.caption_cmd,
+                  "Captioning program writing a text file, e.g. \"blip.py {image} {out}\"; the caption is "
+                  "the painter's prompt")
+      ->excludes(prompt);
+  cmd->add_option("--caption-timeout", a->o.caption_timeout_s, "Seconds before --caption-cmd is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
+  cmd->add_option("--enhance-cmd", a->o.enhance_cmd,
+                  "Texture enhancement program run per textured view: PROG ARGS {render} {mask} {depth} "
+                  "{prompt} {out}; its images are back-projected into the atlas");
+  cmd->add_option("--enhance-views", a->o.enhance_views, "Orbit views handed to --enhance-cmd")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 36));
+  cmd->add_option("--enhance-timeout", a->o.enhance_timeout_s, "Seconds before one --enhance-cmd run is killed")
+      ->capture_default_str()
+      ->check(positive_finite());
   cmd->add_option("--body", a->o.body,
                   "After texturing, fit this body (default, FILE.npz or a body mesh) and drape the garment on it");
   cmd->add_option("--template-units", a->o.template_units,

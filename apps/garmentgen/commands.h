@@ -21,5 +21,6 @@ void register_serve(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_resize(CLI::App& app);
 void register_batch(CLI::App& app);
+void register_evaluate(CLI::App& app);
 
 }  // namespace gg::cli

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   gg::cli::register_simulate(app);
   gg::cli::register_resize(app);
   gg::cli::register_batch(app);
+  gg::cli::register_evaluate(app);
 
   // Every failure is exactly one line on stderr: "garmentgen: error: <file or option>: <problem>".
   auto fail = [](int code, std::string message) {

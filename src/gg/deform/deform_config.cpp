@@ -40,6 +40,14 @@ void check_weight(const std::string& name, double value, const std::string& sour
     throw InvalidInputError(
         fmt::format("{}: weight '{}' must be a finite number >= 0, got {}", source, name, value));
   }
+  // The image-embedding term needs an image encoder (docs/PLUGINS.md, *Models*); without one a
+  // non-zero weight would be silently ignored, so it is refused.
+  if (name == "embed" && value != 0.0) {
+    throw InvalidInputError(fmt::format(
+        "{}: weight 'embed' needs an image-encoder model, which this build cannot load (LibTorch is not "
+        "built in); leave it at 0",
+        source));
+  }
 }
 
 // Reads j[key] into `out` only if it is a value of exactly that type: an integer field takes an

@@ -26,11 +26,13 @@
 #include "gg/io/obj.h"
 #include "gg/pipeline/deform_outputs.h"
 #include "gg/pipeline/garment_files.h"
+#include "gg/pipeline/plugin_commands.h"
 #include "gg/pipeline/body_drape.h"
 #include "gg/pipeline/report_json.h"
 #include "gg/pipeline/report_html.h"
 #include "gg/pipeline/template_library.h"
 #include "gg/render/pictures.h"
+#include "gg/texture/enhance_texture.h"
 #include "gg/texture/estimate_texture.h"
 #include "gg/texture/painter.h"
 #include "gg/texture/textured_render.h"
@@ -216,7 +218,8 @@ DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const
 
 std::optional<TextureResult> texture_garment(const GenerateOptions& o, const TriMesh& garment,
                                              const GarmentImage& image, const cv::Mat& mask,
-                                             const PixelFromXy& A, const fs::path& scratch) {
+                                             const PixelFromXy& A, const fs::path& scratch,
+                                             nlohmann::json* enhance_report) {
   if (o.texture_size <= 0 || !garment.has_uvs()) return std::nullopt;
   TextureInputs ti;
   if (!o.back_image.empty()) {
@@ -229,10 +232,20 @@ std::optional<TextureResult> texture_garment(const GenerateOptions& o, const Tri
     painter = std::make_unique<CommandPainter>(o.painter_cmd, scratch / "painter", o.painter_timeout_s);
     ti.painter = painter.get();
   }
-  ti.prompt = o.prompt;
+  ti.prompt = o.prompt.empty() ? "a garment" : o.prompt;
   TextureOptions to;
   to.size = o.texture_size;
-  return estimate_texture(garment, image.bgr, mask, A, ti, to);
+  TextureResult t = estimate_texture(garment, image.bgr, mask, A, ti, to);
+  if (!o.enhance_cmd.empty()) {
+    CommandPainter enhancer(o.enhance_cmd, scratch / "enhance", o.enhance_timeout_s, "--enhance-cmd");
+    EnhanceOptions eo;
+    eo.views = o.enhance_views;
+    eo.padding = to.padding;
+    nlohmann::json r = enhance_texture(garment, &t.texture, enhancer, ti.prompt, eo);
+    t.report["enhance"] = r;
+    if (enhance_report) *enhance_report = r;
+  }
+  return t;
 }
 
 GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
@@ -242,19 +255,27 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
   };
   GenerateResult g;
   stage_started("mask", 0.0);
-  g.image = load_garment_image(o.image);
-  g.mask = garment_mask(o, g.image);
+  GenerateOptions resolved = o;
+  if (!o.image_cmd.empty()) {
+    resolved.image = run_image_command(o.image_cmd, o.prompt, scratch, o.image_timeout_s);
+    g.image_command = split_command(o.image_cmd).front();
+  }
+  g.image = load_garment_image(resolved.image);
+  g.mask = garment_mask(resolved, g.image);
   stage_started("template", 0.04);
-  g.templ = choose_template(o, g.mask.mask);
+  g.templ = choose_template(resolved, g.mask.mask);
   check_has_shape(g.templ.mesh, o.template_spec);
   // --texture-size: -1 (not given) is 1024 when the template has UVs, else no texture with a
   // warning; an explicit size for a template without UVs is refused.
-  GenerateOptions resolved = o;
   if (!g.templ.mesh.has_uvs()) {
     if (o.texture_size > 0) {
       throw InvalidInputError(fmt::format(
           "{}: the template has no UVs, so no texture can be made; give --texture-size 0 or a template with UVs",
           o.template_spec));
+    }
+    if (!o.enhance_cmd.empty() || !o.caption_cmd.empty()) {
+      throw InvalidInputError(fmt::format(
+          "{}: the template has no UVs, so there is no texture for --enhance-cmd / --caption-cmd", o.template_spec));
     }
     if (o.texture_size < 0) g.warnings.push_back("the template has no UVs: no texture was made");
     resolved.texture_size = 0;
@@ -262,13 +283,26 @@ GenerateResult run_generate(const GenerateOptions& o, const fs::path& scratch) {
     resolved.texture_size = 1024;
   }
   stage_started("guide", 0.08);
-  g.guide = make_guide(o, g.mask.mask, g.templ.mesh, scratch);
+  g.guide = make_guide(resolved, g.mask.mask, g.templ.mesh, scratch);
   stage_started("deform", 0.12);
-  g.deformation = deform_garment(o, g.templ.mesh, g.mask.mask, g.guide);
+  g.deformation = deform_garment(resolved, g.templ.mesh, g.mask.mask, g.guide);
+  // The painter's prompt: --prompt, else the caption of the picture, else the default.
+  if (!o.prompt.empty()) {
+    g.prompt = o.prompt;
+    g.prompt_source = "--prompt";
+  } else if (!o.caption_cmd.empty()) {
+    g.prompt = run_caption_command(o.caption_cmd, resolved.image, scratch, o.caption_timeout_s);
+    g.prompt_source = "--caption-cmd " + split_command(o.caption_cmd).front();
+    info("generate: caption \"{}\"", g.prompt);
+  } else {
+    g.prompt = "a garment";
+    g.prompt_source = "default";
+  }
+  resolved.prompt = g.prompt;
   const TriMesh& garment = g.deformation.garment;
   const PixelFromXy& A = g.guide.pixel_from_xy;
   if (resolved.texture_size > 0) stage_started("texture", 0.85);
-  g.texture = texture_garment(resolved, garment, g.image, g.mask.mask, A, scratch);
+  g.texture = texture_garment(resolved, garment, g.image, g.mask.mask, A, scratch, &g.enhance);
 
   // Stage 6: metres and the placement convention; the image camera follows the garment.
   const Eigen::RowVector3d ext = g.templ.mesh.V.colwise().maxCoeff() - g.templ.mesh.V.colwise().minCoeff();
@@ -306,7 +340,13 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
   nlohmann::json j = report_header("generate");
   const nlohmann::json deformation = deform_report(g.templ.mesh, out, g.deformation.result, o.deform);
   for (const auto& [k, v] : deformation.items()) j[k] = v;
-  put_path(j, "image_file", o.image);
+  if (g.image_command.empty()) {
+    put_path(j, "image_file", o.image);
+  } else {
+    j["image_command"] = g.image_command;
+  }
+  j["prompt"] = g.prompt;
+  j["prompt_source"] = g.prompt_source;
   j["image_size"] = {g.image.bgr.cols, g.image.bgr.rows};
   j["image_camera"]["pixel_from_xy"] = matrix_json(g.pixel_from_xy);
   j["image_camera"]["convention"] =
@@ -430,6 +470,24 @@ void check_options(const GenerateOptions& o) {
   if (!o.guide.empty() && !o.guide_cmd.empty()) {
     throw UsageError("generate: give either --guide or --guide-cmd, not both");
   }
+  if (o.image.empty() == o.image_cmd.empty()) {
+    throw UsageError("generate: give either --image or --image-cmd");
+  }
+  if (!o.image_cmd.empty() && o.prompt.empty()) {
+    throw UsageError("--image-cmd: needs --prompt (the text the picture is made from)");
+  }
+  if (!o.prompt.empty() && !o.caption_cmd.empty()) {
+    throw UsageError("generate: give either --prompt or --caption-cmd, not both");
+  }
+  if (!o.enhance_cmd.empty() && o.texture_size == 0) {
+    throw UsageError("--enhance-cmd: enhances the texture, but --texture-size 0 makes none");
+  }
+  if (!o.caption_cmd.empty() && o.texture_size == 0) {
+    throw UsageError("--caption-cmd: the caption is the painter's prompt, but --texture-size 0 makes no texture");
+  }
+  if (o.enhance_views < 1 || o.enhance_views > 36) {
+    throw UsageError(fmt::format("--enhance-views: must be 1..36, got {}", o.enhance_views));
+  }
   if (!o.mask.empty() && !o.mask_cmd.empty()) {
     throw UsageError("generate: give either --mask or --mask-cmd, not both");
   }
@@ -439,6 +497,9 @@ void check_options(const GenerateOptions& o) {
   positive(o.guide_timeout_s, "--guide-timeout");
   positive(o.mask_timeout_s, "--mask-timeout");
   positive(o.painter_timeout_s, "--painter-timeout");
+  positive(o.image_timeout_s, "--image-timeout");
+  positive(o.caption_timeout_s, "--caption-timeout");
+  positive(o.enhance_timeout_s, "--enhance-timeout");
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
   if (o.texture_size != -1 && o.texture_size != 0 &&
       (o.texture_size < kMinTextureSize || o.texture_size > kMaxTextureSize)) {
@@ -456,6 +517,9 @@ void check_options(const GenerateOptions& o) {
   command(o.guide_cmd, "--guide-cmd", {{"image", ""}, {"mask", ""}, {"out", ""}});
   command(o.mask_cmd, "--mask-cmd", {{"image", ""}, {"out", ""}});
   command(o.painter_cmd, "--painter-cmd", {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
+  command(o.enhance_cmd, "--enhance-cmd", {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
+  command(o.image_cmd, "--image-cmd", {{"prompt", ""}, {"out", ""}});
+  command(o.caption_cmd, "--caption-cmd", {{"image", ""}, {"out", ""}});
   for (const fs::path& f : {o.image, o.mask, o.guide, o.back_image}) {
     std::error_code ec;
     if (!f.empty() && !fs::exists(f, ec)) throw IoError(fmt::format("{}: no such file", f.string()));

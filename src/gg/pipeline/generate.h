@@ -38,6 +38,10 @@ struct GenerateProgress {
 
 struct GenerateOptions {
   std::filesystem::path image;
+  // Text -> image (docs/PLUGINS.md): instead of `image`, a program writing the picture from the
+  // prompt, with {prompt} {out}; `prompt` is then required.
+  std::string image_cmd;
+  double image_timeout_s = 600.0;
   std::filesystem::path mask;   // optional user mask
   std::string mask_cmd;         // optional external segmenter, with {image} {out}
   double mask_timeout_s = 600.0;
@@ -55,7 +59,16 @@ struct GenerateOptions {
   std::filesystem::path back_image;
   std::string painter_cmd;
   double painter_timeout_s = 600.0;
-  std::string prompt = "a garment";
+  // The painter's prompt: `prompt` when given, else the caption `caption_cmd` ({image} {out})
+  // writes for the picture, else "a garment".
+  std::string prompt;
+  std::string caption_cmd;
+  double caption_timeout_s = 600.0;
+  // Texture enhancement: a program run on textured views ({render} {mask} {depth} {prompt} {out})
+  // whose images are back-projected into the atlas (gg/texture/enhance_texture.h).
+  std::string enhance_cmd;
+  double enhance_timeout_s = 600.0;
+  int enhance_views = 4;
   DeformConfig deform = default_generate_config();
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
@@ -115,13 +128,19 @@ DeformStage deform_garment(const GenerateOptions& options, const TriMesh& templ,
 
 // Stage 5: the texture atlas (none when texture_size is 0 or the template has no UVs). `scratch`
 // holds the files an external painter reads and writes.
+// With `enhance_cmd` the atlas then goes through enhance_texture (its report in *enhance_report).
 std::optional<TextureResult> texture_garment(const GenerateOptions& options, const TriMesh& garment,
                                              const GarmentImage& image, const cv::Mat& mask,
                                              const PixelFromXy& pixel_from_xy,
-                                             const std::filesystem::path& scratch);
+                                             const std::filesystem::path& scratch,
+                                             nlohmann::json* enhance_report = nullptr);
 
 // Everything generate computed, in memory.
 struct GenerateResult {
+  std::string image_command;  // the program that made the picture (--image-cmd), else empty
+  std::string prompt;         // the painter's prompt actually used
+  std::string prompt_source;  // "--prompt", "--caption-cmd <prog>" or "default"
+  nlohmann::json enhance;     // enhance_texture's report (null without --enhance-cmd)
   GarmentImage image;
   MaskStage mask;
   TemplateStage templ;

@@ -53,8 +53,9 @@ cv::Mat depth_to_u8(const cv::Mat& depth, const cv::Mat& mask) {
 }
 
 CommandPainter::CommandPainter(std::string command_template, std::filesystem::path work_dir,
-                               double timeout_s)
-    : template_(std::move(command_template)), dir_(std::move(work_dir)), timeout_s_(timeout_s) {
+                               double timeout_s, std::string option)
+    : template_(std::move(command_template)), dir_(std::move(work_dir)), timeout_s_(timeout_s),
+      option_(std::move(option)) {
   // Validate the template once, up front, so a typo fails before any work.
   substitute_placeholders(split_command(template_),
                           {{"render", ""}, {"mask", ""}, {"depth", ""}, {"out", ""}, {"prompt", ""}});
@@ -77,12 +78,21 @@ cv::Mat CommandPainter::paint(const ViewRequest& r) {
       split_command(template_), {{"render", render.string()}, {"mask", mask.string()},
                                  {"depth", depth.string()}, {"out", out.string()},
                                  {"prompt", r.prompt}});
-  run_process_checked(argv, timeout_s_, "--painter-cmd");
+  run_process_checked(argv, timeout_s_, option_);
   if (!std::filesystem::exists(out)) {
     throw InvalidInputError(
-        fmt::format("--painter-cmd: '{}' exited with 0 without writing its image ({{out}})", argv[0]));
+        fmt::format("{}: '{}' exited with 0 without writing its image ({{out}})", option_, argv[0]));
   }
-  cv::Mat img = read_image(out);
+  cv::Mat img;
+  try {
+    img = read_image(out);
+  } catch (const InvalidInputError& e) {
+    // Name the program, not the scratch file it wrote.
+    std::string m = e.what();
+    const std::string f = out.string() + ": ";
+    if (m.rfind(f, 0) == 0) m = m.substr(f.size());
+    throw InvalidInputError(fmt::format("{}: '{}' wrote an unreadable image: {}", option_, argv[0], m));
+  }
   if (img.size() != r.render.size()) cv::resize(img, img, r.render.size(), 0, 0, cv::INTER_AREA);
   return img;
 }

@@ -58,8 +58,10 @@ cv::Mat inpaint_classical(const cv::Mat& image, const cv::Mat& to_fill, const cv
 // unreadable output throws InvalidInputError with one line naming the program and the tail of its stderr.
 class CommandPainter : public Painter {
  public:
+  // option: the command-line option the template came from, named in every error
+  // ("--painter-cmd", "--enhance-cmd").
   CommandPainter(std::string command_template, std::filesystem::path work_dir,
-                 double timeout_s = 600.0);
+                 double timeout_s = 600.0, std::string option = "--painter-cmd");
   cv::Mat paint(const ViewRequest& request) override;
   std::string name() const override { return "command"; }
 
@@ -67,6 +69,7 @@ class CommandPainter : public Painter {
   std::string template_;
   std::filesystem::path dir_;
   double timeout_s_;
+  std::string option_;
 };
 
 // Writes a depth map as 8-bit (0 off the mesh; mesh pixels 64..255, nearest brightest).
