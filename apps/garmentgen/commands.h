@@ -22,5 +22,6 @@ void register_simulate(CLI::App& app);
 void register_resize(CLI::App& app);
 void register_batch(CLI::App& app);
 void register_templates(CLI::App& app);
+void register_evaluate(CLI::App& app);
 
 }  // namespace gg::cli

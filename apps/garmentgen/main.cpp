@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   gg::cli::register_resize(app);
   gg::cli::register_batch(app);
   gg::cli::register_templates(app);
+  gg::cli::register_evaluate(app);
 
   // Every failure is exactly one line on stderr: "garmentgen: error: <file or option>: <problem>".
   // Warnings are held while the command runs and printed only when it succeeds (gg/core/log.h).
