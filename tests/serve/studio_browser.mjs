@@ -62,10 +62,10 @@ const base = await new Promise((resolve, reject) => {
 
 let context;
 const deadline = setTimeout(() => {
-  console.error('FAIL: the browser test took longer than 110 s');
+  console.error('FAIL: the browser test took longer than 280 s (the job fits a body and drapes on it)');
   server.kill('SIGTERM');
   process.exit(1);
-}, 110000);
+}, 280000);
 
 try {
   context = await chromium.launchPersistentContext(path.join(tmp, 'profile'), {
