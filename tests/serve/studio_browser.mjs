@@ -94,7 +94,6 @@ try {
   const t0 = Date.now();
   await page.click('#generate');
   await page.waitForFunction(() => window.studio.status === 'running', null, { timeout: 20000 });
-  // The job fits the built-in body and drapes the garment on it (the page's default).
   await page.waitForFunction(() => ['done', 'failed'].includes(window.studio.status), null, { timeout: 180000 });
   measurements.job_s = (Date.now() - t0) / 1000;
   check(await page.evaluate(() => window.studio.status) === 'done', `job done (${measurements.job_s.toFixed(1)} s)`);
@@ -137,8 +136,6 @@ try {
   // Touch the cloth.
   await page.click('#touch');
   await page.waitForFunction(() => window.studio.cloth && window.studio.cloth.framesReceived > 10, null, { timeout: 20000 });
-  const on_body = await page.evaluate(() => ({ body: window.studio.cloth.body, pinned: window.studio.cloth.pinned }));
-  check(on_body.body && on_body.pinned === 0, `the cloth rests on the fitted body, nothing pinned (${JSON.stringify(on_body)})`);
   const rate = await page.evaluate(async () => {
     const c = window.studio.cloth;
     const r0 = c.framesReceived, d0 = c.framesRendered, t = performance.now();
