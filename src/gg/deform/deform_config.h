@@ -53,10 +53,10 @@ struct DeformConfig {
   // 2D supervision: views per iteration and their resolution.
   int views = 4;
   int view_size = 256;
-  // Coarse to fine (only with the convergence stop on; 0 = off): until the run first converges
-  // at full Chamfer weight, the 2D views are rendered at this size instead of view_size (from a
-  // second bank of guide renders from the same cameras).
-  int coarse_view_size = 0;
+  // Coarse to fine (only with the convergence stop on, stop_window > 0; 0 = off): until the run
+  // first converges at full Chamfer weight, the 2D views are rendered at this size instead of
+  // view_size (from a second bank of guide renders from the same cameras).
+  int coarse_view_size = 128;
 
   // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by
   // `rollback_lr_factor`, at most `max_rollbacks` times.

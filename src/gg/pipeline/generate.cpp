@@ -49,9 +49,9 @@ DeformConfig GenerateOptions::default_generate_config() {
   c.weights["lap"] = 5.0;
   // Stop when converged (docs/PERFORMANCE.md, "generate end to end"): --iterations is the upper bound.
   c.stop_window = 50;
-  // Coarse to fine: 128^2 views until the first convergence; the guide's samples drawn once (the
-  // garment's stay fresh every iteration: holding them for 10 cost IoU, docs/PERFORMANCE.md).
-  c.coarse_view_size = 128;
+  // With the stop on, coarse_view_size (128^2 views until the first convergence) applies. The
+  // guide's samples are drawn once (the garment's stay fresh every iteration: holding them for
+  // 10 cost IoU, docs/PERFORMANCE.md).
   c.guide_resample_every = 0;
   return c;
 }
