@@ -14,6 +14,7 @@
 #include "gg/mesh/delaunay_2d.h"
 #include "gg/mesh/polyline.h"
 #include "gg/mesh/primitives.h"
+#include "gg/mesh/seam_rolloff.h"
 
 namespace gg {
 namespace {
@@ -133,11 +134,6 @@ PanelMesh mesh_panel(const std::vector<Piece>& pieces, double h, int smoothing) 
   return m;
 }
 
-double smoothstep(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return t * t * (3 - 2 * t);
-}
-
 TriMesh build_garment(const std::vector<Piece>& pieces, const GarmentShapeOptions& opt,
                       const Inflation& inf) {
   const double h = opt.edge_length;
@@ -152,9 +148,6 @@ TriMesh build_garment(const std::vector<Piece>& pieces, const GarmentShapeOption
   for (const Piece& pc : pieces)
     if (pc.seam)
       for (std::size_t i = 0; i + 1 < pc.pts.size(); ++i) seams.emplace_back(pc.pts[i], pc.pts[i + 1]);
-  // The roll must span at least a triangle next to the seam, otherwise the faces on either side
-  // of a seam tilt past 45 degrees and fold onto each other.
-  const double R = std::max(inf.roll, h), L1 = 0.5 * std::numbers::pi * R, c = L1 - R, T = 3.0 * R;
   MatX3d front(n, 3);
   for (int v = 0; v < n; ++v) {
     const P2 p = pm.P[v];
@@ -167,17 +160,9 @@ TriMesh build_garment(const std::vector<Piece>& pieces, const GarmentShapeOption
     }
     if (pm.on_seam[v]) d = 0, q = p;
     const P2 u = d > 0 ? P2((p - q) / d) : P2::Zero();
-    double hz, z;
-    if (d <= L1) {
-      hz = R * (1 - std::cos(d / R));
-      z = R * std::sin(d / R);
-    } else {
-      hz = d - c * (1 - smoothstep((d - L1) / T));
-      const double e = (d - L1) / inf.spread;
-      z = R + inf.bulge * (1 - std::exp(-e * e));
-    }
-    const P2 xy = q + u * hz;
-    front.row(v) << xy.x(), xy.y(), z;
+    const SeamOffset off = seam_offset(d, {inf.roll, inf.bulge, inf.spread}, h);
+    const P2 xy = q + u * off.along;
+    front.row(v) << xy.x(), xy.y(), off.out;
   }
   // Back panel: the same triangles mirrored in z and reversed; seam vertices are shared.
   std::vector<int> back_index(n);

@@ -11,6 +11,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/mesh/connectivity.h"
+#include "gg/mesh/seam_rolloff.h"
 #include "gg/mesh/topology.h"
 
 namespace gg::templates {
@@ -45,11 +46,6 @@ std::vector<int> edge_vertices(const PanelMesh& m, int e, int num_edges) {
       break;
     }
   return out;
-}
-
-double smoothstep(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return t * t * (3 - 2 * t);
 }
 
 // Shelf packing of boxes (w, h) at scale s into the unit square with `gap` around each; returns
@@ -207,7 +203,6 @@ SewnGarment sew_pattern(const Pattern& pat, const SewOptions& opt) {
     }
   }
   const RestShapeOptions& r = opt.rest;
-  const double R = std::max(r.roll, h), L1 = 0.5 * std::numbers::pi * R, c = L1 - R, T = 3.0 * R;
   MatX3d X = flat;
   for (int v = 0; v < nv; ++v) {
     if (seam[v] || src[v] < 0) continue;
@@ -228,16 +223,8 @@ SewnGarment sew_pattern(const Pattern& pat, const SewOptions& opt) {
     V3 dir = p - q;
     dir -= dir.dot(n) * n;
     if (dir.norm() > 1e-12) dir.normalize();
-    double hz, z;
-    if (d <= L1) {
-      hz = R * (1 - std::cos(d / R));
-      z = R * std::sin(d / R);
-    } else {
-      hz = d - c * (1 - smoothstep((d - L1) / T));
-      const double e = (d - L1) / r.spread;
-      z = R + r.bulge * (1 - std::exp(-e * e));
-    }
-    X.row(v) = (q + dir * hz + n * z).transpose();
+    const SeamOffset off = seam_offset(d, {r.roll, r.bulge, r.spread}, h);
+    X.row(v) = (q + dir * off.along + n * off.out).transpose();
   }
   // Metres; centred on the Y axis, lowest point at y = 0.
   m.V = X / 100.0;
