@@ -180,6 +180,9 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--preview", a->preview,
                   "Rewrite this PNG with a front render of the deforming garment every 2 s");
   a->deform.add_to(cmd);
+  // The options write into *a: keep it alive for as long as the subcommand exists, also when a
+  // caller replaces the final callback (batch checks manifest options by parsing them here).
+  cmd->preparse_callback([a](std::size_t) {});
   cmd->callback([a] {
     GenerateOptions o = a->o;
     o.image = a->image;
