@@ -73,6 +73,21 @@ MatX3d normals(const MatX3d& V, const MatX3i& F) {
   return N;
 }
 
+// The "garment" of a fit test: the body's upper torso and arms (55% to 84.5% of its height), 6 mm
+// outside its surface (a tight top).
+MatX3d tight_top(const MatX3d& W, const MatX3i& F) {
+  const MatX3d N = normals(W, F);
+  const double lo = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  const double hi = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
+  std::vector<int> keep;
+  for (int i = 0; i < W.rows(); ++i) {
+    if (W(i, 1) > lo && W(i, 1) < hi) keep.push_back(i);
+  }
+  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+  return G;
+}
+
 TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   const CoarseBody& body = coarse_body();
   const Skeleton& sk = body.skeleton();
@@ -90,15 +105,7 @@ TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   MatX3d W = (s_true * B * R_true.transpose()).eval();
   W.rowwise() += t_true.transpose();
   // The "garment": the posed body's upper torso and arms, 6 mm outside its surface (a tight top).
-  const MatX3d N = normals(W, body.faces());
-  const double hip = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-  const double neck = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-  std::vector<int> keep;
-  for (int i = 0; i < W.rows(); ++i) {
-    if (W(i, 1) > hip && W(i, 1) < neck) keep.push_back(i);
-  }
-  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
-  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+  const MatX3d G = tight_top(W, body.faces());
 
   FitOptions o;
   o.margin = 0.006;
@@ -139,15 +146,7 @@ TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {
   const Eigen::Vector3d t_true(-0.02, 0.03, 0.01);
   MatX3d W = 1.03 * body.body().mesh.V;
   W.rowwise() += t_true.transpose();
-  const MatX3d N = normals(W, body.faces());
-  const double lo = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-  const double hi = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-  std::vector<int> keep;
-  for (int i = 0; i < W.rows(); ++i) {
-    if (W(i, 1) > lo && W(i, 1) < hi) keep.push_back(i);
-  }
-  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
-  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+  const MatX3d G = tight_top(W, body.faces());
   FitOptions o;
   o.rigid_iterations = 10;
   o.penetration_iterations = 3;
@@ -164,15 +163,7 @@ TEST(Fit, ScaleStaysWithinPlausibleAdultHeights) {
   const double h = body.body().mesh.V.col(1).maxCoeff() - body.body().mesh.V.col(1).minCoeff();
   for (const double s_true : {0.75, 1.25}) {
     const MatX3d W = s_true * body.body().mesh.V;
-    const MatX3d N = normals(W, body.faces());
-    const double lo = W.col(1).minCoeff() + 0.55 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-    const double hi = W.col(1).minCoeff() + 0.845 * (W.col(1).maxCoeff() - W.col(1).minCoeff());
-    std::vector<int> keep;
-    for (int i = 0; i < W.rows(); ++i) {
-      if (W(i, 1) > lo && W(i, 1) < hi) keep.push_back(i);
-    }
-    MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
-    for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+    const MatX3d G = tight_top(W, body.faces());
     FitOptions o;
     o.fit_pose = false;
     o.fit_shape = false;

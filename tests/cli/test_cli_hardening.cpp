@@ -32,19 +32,8 @@ fs::path temp_dir(const std::string& name) {
   return gg::test::fresh_temp_dir("gg_cli_hard_" + name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::map<std::string, std::string> snapshot(const fs::path& root) {
-  std::map<std::string, std::string> m;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) m[fs::relative(e.path(), root).generic_string()] = slurp(e.path());
-  return m;
-}
+using gg::test::snapshot;
+std::string slurp(const fs::path& p) { return gg::test::read_file(p); }
 
 // Entries of `dir` starting with '.' (garmentgen's staging folders, backups and locks).
 std::vector<std::string> hidden(const fs::path& dir) {

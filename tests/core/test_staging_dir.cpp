@@ -31,21 +31,8 @@ void put(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-std::string get(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Every file under `root` with its bytes: compares whole trees byte for byte.
-std::map<std::string, std::string> snapshot(const fs::path& root) {
-  std::map<std::string, std::string> m;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file()) m[fs::relative(e.path(), root).generic_string()] = get(e.path());
-  }
-  return m;
-}
+std::string get(const fs::path& p) { return gg::test::read_file(p); }
+using gg::test::snapshot;
 
 // Names in `dir` that garmentgen puts beside an output (staging, backups, locks).
 std::vector<std::string> hidden_beside(const fs::path& dir) {
