@@ -3,6 +3,7 @@
 // picture is drawn with OpenCV; the drawn polygon is the truth the mask is measured against.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -82,6 +83,31 @@ TEST(SegmentHard, WhiteOnWhitePrint) {
   const double iou = segment_iou(photo_noise(compose(plain({255, 255, 255}), fabric), 2.0, 85));
   RecordProperty("iou", std::to_string(iou));
   EXPECT_GE(iou, 0.9);
+}
+
+TEST(SegmentHard, NearWhiteShirtWithColouredPrintOnWhite) {
+  // An off-white shirt 10-14 shades under the background, with soft folds and a small, crisp
+  // coloured print: the default keying threshold swallows the shirt and leaves only the print (a
+  // crisp, compact remnant), so the keying must go closer to the background colour and prefer the
+  // whole shirt to the remnant.
+  for (int shade : {240, 236}) {
+    cv::Mat fabric(kH, kW, CV_8UC3);
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const int v = shade + static_cast<int>(std::lround(5.0 * std::sin(x / 17.0 + y / 61.0)));
+        fabric.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<unsigned char>(v), cv::saturate_cast<unsigned char>(v),
+                                               cv::saturate_cast<unsigned char>(v + 1));
+      }
+    }
+    cv::putText(fabric, "GG", cv::Point(210, 160), cv::FONT_HERSHEY_DUPLEX, 1.2, cv::Scalar(30, 20, 210), 3,
+                cv::LINE_AA);
+    cv::circle(fabric, cv::Point(240, 200), 16, cv::Scalar(20, 200, 240), cv::FILLED, cv::LINE_AA);
+    gg::SegmentResult r;
+    const double iou = segment_iou(photo_noise(compose(plain({250, 250, 250}), fabric), 2.0, 85), &r);
+    RecordProperty("iou_" + std::to_string(shade), std::to_string(iou));
+    EXPECT_GE(iou, 0.93) << "shade " << shade << ", " << r.method;
+    EXPECT_GT(r.key_threshold, 0.0);
+  }
 }
 
 TEST(SegmentHard, LowContrast) {

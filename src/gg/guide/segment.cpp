@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <fmt/core.h>
@@ -16,6 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kMinMaskFraction = 0.005;
+// A keyed candidate smaller than this share of the picture is the remnant of a leak, not a garment.
+constexpr double kViableFraction = 0.03;
 
 cv::Mat largest_component(const cv::Mat& mask) {
   cv::Mat labels, stats, centroids;
@@ -201,10 +205,13 @@ struct KeyingMaps {
   cv::Mat bg_like;      // colour within the threshold of the background model
   cv::Mat shadow_like;  // darker than the model with the model's chroma (a cast shadow)
   cv::Mat edges;        // strong intensity/colour edges (Canny), dilated by one pixel
+  cv::Mat outline_edges;  // strong or faint edges: where a candidate's outline may sit
   double threshold = 0.0;
 };
 
-KeyingMaps keying_maps(const cv::Mat& small_bgr, std::vector<std::string>& warnings) {
+// `threshold_scale` < 1 keys closer to the background colour (a garment of nearly the background's
+// colour), never below the border's own noise (median + 3 spreads, at least 1 Delta E).
+KeyingMaps keying_maps(const cv::Mat& small_bgr, double threshold_scale, std::vector<std::string>& warnings) {
   cv::Mat blurred, f, lab;
   cv::GaussianBlur(small_bgr, blurred, cv::Size(3, 3), 0.0);
   blurred.convertTo(f, CV_32F, 1.0 / 255.0);
@@ -215,8 +222,10 @@ KeyingMaps keying_maps(const cv::Mat& small_bgr, std::vector<std::string>& warni
   // Distance (Delta E) beyond which a pixel is not background: a floor a little above JPEG noise
   // (a light grey garment on white is Delta E 8-10 away), wider for noisy backgrounds, capped so
   // a busy border does not swallow the garment.
-  const float threshold = std::clamp(bg.median + 6.0f * bg.spread, 4.0f, 30.0f);
-  const float chroma_threshold = std::max(threshold, 6.0f);
+  const float noise_floor = std::max(1.0f, bg.median + 3.0f * bg.spread);
+  const float threshold = std::max(noise_floor, static_cast<float>(threshold_scale) *
+                                                    std::clamp(bg.median + 6.0f * bg.spread, 4.0f, 30.0f));
+  const float chroma_threshold = std::max(threshold, static_cast<float>(6.0 * threshold_scale));
 
   KeyingMaps maps;
   maps.threshold = threshold;
@@ -243,7 +252,7 @@ KeyingMaps keying_maps(const cv::Mat& small_bgr, std::vector<std::string>& warni
     }
   }
   const double inlier_fraction = border_total ? double(border_in) / double(border_total) : 1.0;
-  if (inlier_fraction < 0.6) {
+  if (inlier_fraction < 0.6 && threshold_scale == 1.0) {
     warnings.push_back(fmt::format(
         "the image border is not a plain colour (only {:.0f}% of its pixels match the background); "
         "the segmentation may be wrong, consider --mask",
@@ -254,6 +263,13 @@ KeyingMaps keying_maps(const cv::Mat& small_bgr, std::vector<std::string>& warni
   cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
   cv::Canny(gray, maps.edges, 45.0, 90.0, 3, true);
   cv::dilate(maps.edges, maps.edges, ellipse_kernel(3));
+  // Faint edges, on a smoother image: the outline of a garment a few shades off the background
+  // (white on white) is a step too small for the strong edges but well above the noise.
+  cv::Mat smooth, faint;
+  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 0.0);
+  cv::Canny(smooth, faint, 12.0, 24.0, 3, true);
+  cv::dilate(faint, faint, ellipse_kernel(3));
+  maps.outline_edges = maps.edges | faint;
   return maps;
 }
 
@@ -347,6 +363,7 @@ struct Candidate {
   MaskShape shape;
   double score = 0.0;
   int closing_radius = 0;
+  double fraction = 0.0;  // share of the picture the mask covers
 };
 
 // A keyed mask, checked for being comb-like (many narrow background teeth cut into it: stripes of
@@ -522,19 +539,59 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
 
   double scale = 1.0;
   const cv::Mat small = downsample(image.bgr, options.work_side, &scale);
-  const KeyingMaps maps = keying_maps(small, result.warnings);
   // Two keyed candidates: the plain flood over background-coloured pixels, and the edge-aware
   // one that also passes cast shadows but never crosses a strong edge (so a leak into a stripe of
-  // the background's colour stops where the stripe meets a dark one).
+  // the background's colour stops where the stripe meets a dark one). A candidate is viable when it
+  // covers at least kViableFraction of the picture: a leak that swallowed the garment leaves a
+  // small crisp piece (a print, a logo) whose outline and compactness score well but which is not
+  // the garment. The garment may be nearly the background's colour (white on white), so the keying
+  // is repeated closer to the background colour; the viable candidate with the best score over
+  // all thresholds wins (at a threshold below the garment's contrast the flood stays out of it and
+  // the outline sits on the picture's faint edges; above it the flood leaks and leaves a comb).
   std::vector<Candidate> candidates;
-  candidates.push_back(make_candidate("keying", foreground_from_background(maps.bg_like), maps.edges));
-  candidates.push_back(make_candidate(
-      "edge-aware keying",
-      foreground_from_background((maps.bg_like | maps.shadow_like) & ~maps.edges), maps.edges));
+  std::vector<KeyingMaps> levels;  // the keying each candidate came from
   size_t best = 0;
-  for (size_t i = 1; i < candidates.size(); ++i) {
-    if (candidates[i].score > candidates[best].score) best = i;
+  for (double threshold_scale : {1.0, 0.7, 0.5}) {
+    KeyingMaps level = keying_maps(small, threshold_scale, result.warnings);
+    std::vector<Candidate> keyed;
+    keyed.push_back(make_candidate("keying", foreground_from_background(level.bg_like), level.outline_edges));
+    keyed.push_back(make_candidate(
+        "edge-aware keying",
+        foreground_from_background((level.bg_like | level.shadow_like) & ~level.edges), level.outline_edges));
+    if (threshold_scale < 1.0) {
+      for (auto& c : keyed) c.name += fmt::format(" (at {:.1f} Delta E)", level.threshold);
+    }
+    for (auto& c : keyed) {
+      c.fraction = cv::countNonZero(c.mask) / static_cast<double>(c.mask.total());
+      candidates.push_back(std::move(c));
+      levels.push_back(level);
+    }
   }
+  // A leak only ever removes garment: among viable candidates (not a remnant, not the picture's
+  // background keyed as garment), one much smaller than the largest unrepaired one is discounted
+  // by the square root of its share of it.
+  auto is_viable = [](const Candidate& c) {
+    return c.fraction >= kViableFraction && c.fraction <= 0.9 && count_touched_borders(c.mask) < 3;
+  };
+  // A mask repaired by a closing is not evidence of the garment's extent (the closing adds area).
+  double largest = 0.0, largest_closed = 0.0;
+  for (const auto& c : candidates) {
+    if (!is_viable(c)) continue;
+    (c.closing_radius == 0 ? largest : largest_closed) = std::max(c.closing_radius == 0 ? largest : largest_closed, c.fraction);
+  }
+  if (largest == 0.0) largest = largest_closed;
+  bool have_viable = false;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    Candidate& c = candidates[i];
+    const bool viable = is_viable(c);
+    if (viable) c.score *= std::sqrt(std::min(1.0, c.fraction / largest));
+    if (i == 0 || (viable && !have_viable) || (viable == have_viable && c.score > candidates[best].score)) {
+      best = i;
+      have_viable = viable;
+    }
+  }
+  const KeyingMaps& maps = levels[best];
+  result.key_threshold = maps.threshold;
   for (const auto& c : candidates) {
     result.candidates.push_back({c.name, c.score, c.shape.compactness, c.shape.edge_support});
   }

@@ -31,6 +31,7 @@ struct SegmentResult {
     double edge_support = 0.0;  // fraction of the outline on strong picture edges
   };
   std::vector<Candidate> candidates;  // the keyed candidates that were compared
+  double key_threshold = 0.0;         // Delta E from the background model under which a pixel keyed as background
 };
 
 // Alpha channel when present (alpha > 127, largest component, holes filled); else plain-background

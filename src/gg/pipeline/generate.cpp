@@ -119,6 +119,7 @@ MaskStage garment_mask(const GenerateOptions& o, const GarmentImage& image) {
     m.method = std::move(seg.method);
     m.warnings = std::move(seg.warnings);
     m.confidence = seg.confidence;
+    m.key_threshold = seg.key_threshold;
     for (const auto& c : seg.candidates) {
       m.candidates.push_back({{"name", c.name},
                               {"score", c.score},
@@ -393,6 +394,7 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
   j["mask_method"] = g.mask.method;
   j["mask_confidence"] = g.mask.confidence;
   if (!g.mask.candidates.is_null()) j["mask_candidates"] = g.mask.candidates;
+  if (g.mask.key_threshold > 0.0) j["mask_key_threshold_delta_e"] = g.mask.key_threshold;
   j["template"] = g.templ.name;
   if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
   if (!g.templ.ranking.is_null()) j["template_ranking"] = g.templ.ranking;

@@ -98,6 +98,7 @@ struct MaskStage {
   std::string method;  // how it was made ("mask file", "alpha", "keying+grabcut", ...)
   double confidence = 1.0;  // the segmentation's confidence (1 for a mask file)
   nlohmann::json candidates;  // the segmentation's candidates [{name, score, compactness, edge_support}]
+  double key_threshold = 0.0;  // Delta E of the keying that won (0 when not keyed)
   std::vector<std::string> warnings;
 };
 MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image);
