@@ -35,6 +35,10 @@ void register_simulate(CLI::App& app) {
                   "Pinned vertices: a file of 0-based vertex indices of the garment file, or a "
                   "group: waistband (= top-rim), top-edge, none");
   cmd->add_flag("--no-self-collision", a->no_self_collision, "Switch self-collision off");
+  cmd->add_option("--dressing-frames", a->drape.dressing.frames,
+                  "Frames over which a body that crosses the garment grows from eroded to full size, "
+                  "gravity off (0: no dressing phase; counted in --frames)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_flag("--flat-rest", a->drape.cloth.flat_rest,
                 "Bending rest angles flat instead of measured on the garment");
   cmd->callback([a] {

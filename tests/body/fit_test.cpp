@@ -10,6 +10,7 @@
 
 #include "gg/body/fit.h"
 #include "gg/body/girth.h"
+#include "gg/body/joint_limits.h"
 #include "gg/body/lbs.h"
 #include "gg/body/parametric_body.h"
 #include "gg/io/mesh_io.h"
@@ -129,6 +130,50 @@ TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   // The garment ends about the margin (6 mm) away from the body.
   EXPECT_NEAR(r.stages.back().after.median_distance, 0.006, 0.002);
   EXPECT_LT(r.stages.back().after.penetrating_fraction, 0.02);
+}
+
+// The coarse body with its spine free as well.
+class CoarseBodyWithSpine : public CoarseBody {
+ public:
+  std::vector<int> fit_joints() const override {
+    std::vector<int> j = CoarseBody::fit_joints();
+    j.push_back(skeleton().find("spine"));
+    j.push_back(skeleton().find("chest"));
+    return j;
+  }
+};
+
+TEST(Fit, JointLimitsKeepTheSpineFromTwisting) {
+  static const CoarseBodyWithSpine body;
+  const Skeleton& sk = body.skeleton();
+  // A top made on a body whose chest is twisted 45 degrees about the vertical and bent 25 degrees
+  // sideways: a fit that follows it turns the spine past anything a person standing in a garment
+  // shows.
+  std::vector<Eigen::Vector3d> pose(static_cast<size_t>(sk.num_joints()), Eigen::Vector3d::Zero());
+  const int spine = sk.find("spine"), chest = sk.find("chest");
+  pose[static_cast<size_t>(chest)] = Eigen::Vector3d(0, 45 * kDeg, 25 * kDeg);
+  const MatX3d W = body.vertices(body.shape_start(), pose);
+  const MatX3d G = tight_top(W, body.faces());
+  FitOptions o;
+  o.rigid_iterations = 8;
+  o.pose_shape_iterations = 20;
+  o.penetration_iterations = 2;
+  o.fit_shape = false;
+  const FitResult limited = fit_body(body, G, MatX3i(), o);
+  const JointLimit ls = joint_limit("spine"), lc = joint_limit("chest");
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(std::abs(limited.pose[static_cast<size_t>(spine)][k]), ls.hi[k] + 1e-9) << "spine axis " << k;
+    EXPECT_LE(std::abs(limited.pose[static_cast<size_t>(chest)][k]), lc.hi[k] + 1e-9) << "chest axis " << k;
+  }
+  EXPECT_LE(ls.hi.y(), 10 * kDeg);  // twist: a few degrees per segment at most
+  // Without the limits the same fit twists the upper body well past them (the garment tempts it;
+  // measured: 27 degrees free, -0.4 limited).
+  o.joint_limits = false;
+  const FitResult free = fit_body(body, G, MatX3i(), o);
+  const double twist_free = free.pose[static_cast<size_t>(spine)].y() + free.pose[static_cast<size_t>(chest)].y();
+  const double twist_limited = limited.pose[static_cast<size_t>(spine)].y() + limited.pose[static_cast<size_t>(chest)].y();
+  EXPECT_GT(twist_free, ls.hi.y() + lc.hi.y() + 5 * kDeg);
+  EXPECT_LE(twist_limited, ls.hi.y() + lc.hi.y() + 1e-9);
 }
 
 TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {

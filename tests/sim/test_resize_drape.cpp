@@ -7,6 +7,7 @@
 #include "gg/core/errors.h"
 #include "gg/mesh/garment_shapes.h"
 #include "gg/mesh/primitives.h"
+#include "gg/sim/body_sdf.h"
 #include "gg/sim/cloth_model.h"
 #include "gg/sim/drape.h"
 #include "gg/sim/resize.h"
@@ -82,6 +83,97 @@ TEST(Drape, StopsWhenStaticAndRecordsFrames) {
   EXPECT_EQ(all.stats.size(), 30u);
   EXPECT_EQ(all.recorded.size(), 10u);
   EXPECT_EQ(all.recorded_frame.back(), 30);
+}
+
+}  // namespace
+
+namespace {
+
+// A flat tube (an elliptic section 0.52 m wide and 0.06 m deep, 1.09 m round) through the middle
+// of an ellipsoid "torso" 0.34 m wide and 0.24 m deep (0.92 m round): a garment as flat as the
+// procedural templates on a body twice as deep. Its perimeter has room for the body, but most of
+// it starts inside. No gravity, so what is measured is the way out of the body.
+struct FlatTubeOnTorso {
+  gg::TriMesh body, tube;
+  FlatTubeOnTorso() {
+    body = gg::make_icosphere(1.0, 3);
+    for (int i = 0; i < body.V.rows(); ++i) body.V.row(i) = body.V.row(i).cwiseProduct(Eigen::RowVector3d(0.17, 0.30, 0.12));
+    tube = gg::make_tube(1.0, 0.24, 64, 12);
+    for (int i = 0; i < tube.V.rows(); ++i) tube.V.row(i) = tube.V.row(i).cwiseProduct(Eigen::RowVector3d(0.26, 1.0, 0.03));
+  }
+};
+
+gg::sim::DrapeResult drape_flat_tube(bool dressing) {
+  const FlatTubeOnTorso s;
+  gg::sim::DrapeOptions o;
+  o.frames = 48;
+  o.cloth.gravity.setZero();
+  o.cloth.sdf_cell = 0.01;
+  o.dressing.enabled = dressing;
+  return gg::sim::drape(s.tube.V, s.tube.F, s.body.V, s.body.F, {}, o);
+}
+
+TEST(Drape, DressingGrowsTheBodyUnderAFlatGarment) {
+  const FlatTubeOnTorso s;
+  const gg::sim::DrapeResult r = drape_flat_tube(true);
+  EXPECT_GT(r.initially_inside, s.tube.V.rows() / 3);
+  // The starting inset: the deepest vertex (the middle of the front and back, 9 cm deep) plus the
+  // thickness.
+  EXPECT_NEAR(r.dressing_inset, 0.12 - 0.03 + 0.004, 0.01);
+  EXPECT_EQ(r.dressing_frames, 24);
+  ASSERT_TRUE(r.positions.allFinite());
+  const gg::sim::FrameStats& last = r.stats.back();
+  EXPECT_EQ(last.penetrating, 0);
+  EXPECT_LT(last.mean_strain, 0.03);
+  EXPECT_LE(last.max_strain, 0.15);
+  // Front stays in front and back behind (the body grew between them), and the tube rests on the
+  // body: its middle band touches it.
+  double closest = 1e9;
+  for (int i = 0; i < r.positions.rows(); ++i) {
+    if (std::abs(s.tube.V(i, 0)) < 0.08) {
+      EXPECT_GT(r.positions(i, 2) * s.tube.V(i, 2), 0) << "vertex " << i << " went through the body";
+      EXPECT_GT(std::abs(r.positions(i, 2)), 0.12);
+    }
+    if (std::abs(s.tube.V(i, 1)) < 0.03) {
+      closest = std::min(closest, gg::sim::signed_distance_brute_force(s.body.V, s.body.F, r.positions.row(i).transpose()));
+    }
+  }
+  EXPECT_LT(closest, 0.01);
+  // A garment outside the body needs no dressing.
+  gg::sim::DrapeOptions o;
+  o.frames = 2;
+  gg::TriMesh loose = s.tube;
+  loose.V.col(2) *= 0.2 / 0.03;
+  const auto outside = gg::sim::drape(loose.V, loose.F, s.body.V, s.body.F, {}, o);
+  EXPECT_EQ(outside.initially_inside, 0);
+  EXPECT_EQ(outside.dressing_inset, 0.0);
+  EXPECT_EQ(outside.dressing_frames, 0);
+}
+
+TEST(ClothSolver, BodyInsetErodesTheColliderAndGrowsBackOverAStep) {
+  // A sheet 1 cm inside a wide box's top falls onto the box eroded by 2 cm, then is lifted out
+  // when the inset returns to 0 over one step; statistics measure against the true box.
+  const gg::TriMesh box = gg::sim::test::box_mesh(Eigen::Vector3d(-1, -0.3, -1), Eigen::Vector3d(1, 0, 1));
+  const gg::TriMesh sheet = gg::sim::test::horizontal_sheet(0.3, 6, -0.01);
+  gg::sim::ClothParams p;
+  p.sdf_cell = 0.01;
+  p.self_collision = false;
+  gg::sim::ClothSolver solver(sheet.V, sheet.F, p);
+  solver.set_body(box.V, box.F);
+  solver.set_body_inset(0.02);
+  EXPECT_EQ(solver.body_inset(), 0.02);
+  EXPECT_NEAR(solver.body_distance(Eigen::Vector3d(0, -0.01, 0)), -0.01, 1e-3);  // the true box
+  for (int f = 0; f < 24; ++f) solver.step(1.0 / 24);
+  EXPECT_NEAR(solver.positions().col(1).mean(), -0.02 + p.thickness, 0.002);
+  EXPECT_EQ(solver.measure().penetrating, sheet.V.rows());
+  solver.set_body_inset_target(0);
+  solver.step(1.0 / 24);
+  EXPECT_EQ(solver.body_inset(), 0.0);
+  for (int f = 0; f < 6; ++f) solver.step(1.0 / 24);
+  EXPECT_NEAR(solver.positions().col(1).mean(), p.thickness, 0.002);
+  EXPECT_EQ(solver.measure().penetrating, 0);
+  EXPECT_LT(solver.measure().max_strain, 0.02);
+  EXPECT_THROW(solver.set_body_inset(-0.01), gg::InvalidInputError);
 }
 
 }  // namespace

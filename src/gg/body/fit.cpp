@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <nanoflann.hpp>
 
+#include "gg/body/joint_limits.h"
 #include "gg/body/lbs.h"
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
@@ -106,6 +107,17 @@ class Problem {
     scale_ = body.shape_scale();
     lo_ = body.shape_min();
     hi_ = body.shape_max();
+    const int P = 3 * static_cast<int>(joints_.size());
+    pose_weight_.resize(P);
+    pose_lo_.resize(P);
+    pose_hi_.resize(P);
+    for (size_t k = 0; k < joints_.size(); ++k) {
+      const JointLimit l =
+          o.joint_limits ? joint_limit(body.skeleton().names[static_cast<size_t>(joints_[k])]) : JointLimit{};
+      pose_weight_.segment<3>(3 * static_cast<int>(k)).setConstant(o.pose_prior * l.prior_weight);
+      pose_lo_.segment<3>(3 * static_cast<int>(k)) = l.lo;
+      pose_hi_.segment<3>(3 * static_cast<int>(k)) = l.hi;
+    }
   }
   int size() const { return static_cast<int>(x0_.size()); }
   int shape_begin() const { return 7; }
@@ -139,6 +151,9 @@ class Problem {
   void clamp(VectorXd& x) const {
     x[0] = std::clamp(x[0], log_scale_lo_, log_scale_hi_);
     for (int k = 0; k < S_; ++k) x[7 + k] = std::clamp(x[7 + k], lo_[k], hi_[k]);
+    for (Eigen::Index k = 0; k < pose_lo_.size(); ++k) {
+      x[pose_begin() + k] = std::clamp(x[pose_begin() + k], pose_lo_[k], pose_hi_[k]);
+    }
   }
   // Bounds of log(scale) from the height bounds and the body's own height.
   void set_scale_bounds(double body_height) {
@@ -151,7 +166,7 @@ class Problem {
   double prior(const VectorXd& x) const {
     double e = o_.scale_prior * x[0] * x[0];
     if (S_ > 0) e += o_.shape_prior * ((x.segment(7, S_) - x0_.segment(7, S_)).cwiseQuotient(scale_)).squaredNorm();
-    e += o_.pose_prior * x.tail(x.size() - pose_begin()).squaredNorm();
+    e += (pose_weight_.array() * x.tail(x.size() - pose_begin()).array().square()).sum();
     return e;
   }
   double robust(double r) const {
@@ -219,7 +234,7 @@ class Problem {
         wk = o_.shape_prior / (scale_[i - 7] * scale_[i - 7]);
         gk = wk * (x[i] - x0_[i]);
       } else if (i >= pose_begin()) {
-        wk = o_.pose_prior;
+        wk = pose_weight_[i - pose_begin()];
         gk = wk * x[i];
       }
       H(k, k) += wk;
@@ -250,6 +265,7 @@ class Problem {
   std::vector<int> joints_;
   int S_ = 0;
   VectorXd x0_, scale_, lo_, hi_;
+  VectorXd pose_weight_, pose_lo_, pose_hi_;  // per pose unknown: prior weight and bounds (joint_limits.h)
   double log_scale_lo_ = -1e9, log_scale_hi_ = 1e9;
   mutable MatX3d cache_;
   mutable VectorXd cache_key_;
@@ -390,7 +406,17 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
     for (int k = pb.pose_begin(); k < pb.size(); ++k) all.push_back(k);
   }
   if (all.size() > rigid.size()) run_stage("pose_shape", all, o.pose_shape_iterations, false);
-  run_stage("penetration", all, o.penetration_iterations, true);
+  // The interpenetration term adapts the body's scale, shape and pose only: with rotation and
+  // translation free it moved the body of a flat garment up out of it (the garment then covered
+  // hips and legs, not the torso: 0.08 m higher, mean distance 33 -> 48 mm), which no drape can
+  // undo. What the body cannot resolve, the drape's dressing phase does (gg/sim/drape.h).
+  std::vector<int> non_rigid = {0};
+  non_rigid.insert(non_rigid.end(), all.begin() + static_cast<std::ptrdiff_t>(rigid.size()), all.end());
+  if (!o.penetration_moves_rigid) {
+    run_stage("penetration", non_rigid, o.penetration_iterations, true);
+  } else {
+    run_stage("penetration", all, o.penetration_iterations, true);
+  }
 
   res.placement = worn == WornAt::shoulders ? "shoulders" : worn == WornAt::waist ? "waist" : "best of shoulders and waist";
   res.V = pb.world(x);

@@ -21,7 +21,10 @@ struct FitOptions {
   int rigid_iterations = 20;
   int pose_shape_iterations = 20;
   int penetration_iterations = 12;
-  double pose_prior = 5e-5;     // weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2)
+  // Weight of sum |theta_j|^2 (rad^2) against the mean residual^2 (m^2), times each joint's
+  // prior_weight; the rotations also stay within joint_limit(name) (gg/body/joint_limits.h).
+  double pose_prior = 5e-5;
+  bool joint_limits = true;  // false: no bounds, every joint's prior weight 1 (for comparison)
   double shape_prior = 1e-5;    // weight of sum ((x - x0) / scale)^2
   // Weight of log(scale)^2. A loose garment (a dress, an A-line skirt) says little about the
   // wearer's size; without a firm prior the fit shrinks the body into the garment.
@@ -29,6 +32,9 @@ struct FitOptions {
   // The scaled body's height (m) is kept within these bounds (plausible adults).
   double min_height = 1.50, max_height = 2.00;
   double penetration_weight = 30.0;
+  // Whether the interpenetration stage may also move and turn the body (false: scale, shape and
+  // pose only, so the placement found by the Chamfer stages is kept).
+  bool penetration_moves_rigid = false;
   bool fit_pose = true;
   bool fit_shape = true;
   // Called once per iteration: stage name, iteration (1-based), iterations of the stage, energy.

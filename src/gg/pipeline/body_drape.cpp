@@ -8,7 +8,7 @@
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/units.h"
 #include "gg/mesh/weld.h"
-#include "gg/sim/cloth.h"
+#include "gg/sim/drape.h"
 
 namespace gg {
 namespace fs = std::filesystem;
@@ -24,22 +24,20 @@ nlohmann::json fit_and_drape(const TriMesh& garment, const fs::path& dir, const 
   // The simulator works in metres on the welded garment.
   const WeldResult w = weld_positions(garment.V, garment.F);
   const MatX3d G = w.V * mpu;
-  sim::ClothParams cp;
-  sim::ClothSolver solver(G, w.F, cp);
-  solver.set_body(body.V * mpu, body.F);
+  sim::DrapeOptions dop;
+  dop.frames = o.frames;
+  dop.fps = o.fps;
   Progress progress("drape", o.frames);
   nlohmann::json frames = nlohmann::json::array();
-  sim::FrameStats st;
-  for (int f = 0; f < o.frames; ++f) {
-    st = solver.step(1.0 / o.fps);
+  const sim::DrapeResult dr = sim::drape(G, w.F, body.V * mpu, body.F, {}, dop, [&](int f, const sim::FrameStats& st) {
     frames.push_back({{"mean_strain", st.mean_strain}, {"max_strain", st.max_strain},
                       {"penetrating", st.penetrating}, {"kinetic_energy", st.kinetic_energy}, {"ms", st.ms}});
-    progress.update(f + 1, fmt::format("strain mean {:.2f}% max {:.1f}%, {} inside", 100 * st.mean_strain,
-                                       100 * st.max_strain, st.penetrating));
-  }
+    progress.update(f, fmt::format("strain mean {:.2f}% max {:.1f}%, {} inside", 100 * st.mean_strain,
+                                   100 * st.max_strain, st.penetrating));
+  });
   progress.finish("done");
-  const MatX3d& P = solver.positions();
-  if (!P.allFinite()) throw SolverError("drape: the simulation produced non-finite positions");
+  const sim::FrameStats& st = dr.stats.back();
+  const MatX3d& P = dr.positions;
   TriMesh draped = garment;
   for (Eigen::Index i = 0; i < draped.V.rows(); ++i) draped.V.row(i) = P.row(w.map[i]) / mpu;
   write_mesh(draped, dir / "draped.obj");
@@ -50,6 +48,8 @@ nlohmann::json fit_and_drape(const TriMesh& garment, const fs::path& dir, const 
   body::write_fit_picture(draped, body, dir / "renders" / "draped.png", 384);
   report["drape"] = {{"frames", o.frames}, {"fps", o.fps}, {"final", frames.back()},
                      {"penetrating_fraction", static_cast<double>(st.penetrating) / static_cast<double>(G.rows())},
+                     {"dressing", {{"inset_m", dr.dressing_inset}, {"frames", dr.dressing_frames},
+                                   {"initially_inside", dr.initially_inside}}},
                      {"per_frame", frames}, {"files", {"draped.obj", "body.obj", "renders/draped.png"}}};
   return report;
 }

@@ -99,6 +99,14 @@ struct ClothSolver::Impl {
   // Spatial hash scratch.
   std::vector<int> cell_start, cell_entries;
   Eigen::VectorXd lambda_stretch;  // XPBD multipliers of the stretch constraints, this substep
+  // Erosion of the collider (m): collisions see distance + inset. inset_from -> inset_to over the
+  // substeps of a step; `inset` is the value of the current substep.
+  double inset = 0, inset_from = 0, inset_to = 0;
+
+  // Signed distance to the collider the cloth sees (the body eroded by the current inset).
+  double collider_distance(const Vec3& q, Vec3* grad = nullptr) const {
+    return body.distance(q, grad) + inset;
+  }
 
   void substep(double dt, int s, int substeps, const Vec3& grab_from);
   void solve_stretch(double dt);
@@ -160,6 +168,31 @@ void ClothSolver::set_body(const MatX3d& V, const MatX3i& F) {
   BodySdfOptions o;
   o.cell = impl_->params.sdf_cell;
   impl_->body = BodySdf(V, F, o);
+}
+
+namespace {
+void check_inset(double inset) {
+  if (!(inset >= 0) || !std::isfinite(inset)) {
+    throw InvalidInputError("body inset must be a finite distance >= 0 (m)");
+  }
+}
+}  // namespace
+
+void ClothSolver::set_body_inset(double inset) {
+  check_inset(inset);
+  impl_->inset = impl_->inset_from = impl_->inset_to = inset;
+}
+
+void ClothSolver::set_body_inset_target(double inset) {
+  check_inset(inset);
+  impl_->inset_to = inset;
+}
+
+double ClothSolver::body_inset() const { return impl_->inset; }
+
+void ClothSolver::set_gravity(const Eigen::Vector3d& gravity) {
+  if (!gravity.allFinite()) throw InvalidInputError("gravity must be finite");
+  impl_->params.gravity = gravity;
 }
 
 void ClothSolver::set_pinned(const std::vector<int>& vertices) {
@@ -235,7 +268,12 @@ FrameStats ClothSolver::step(double frame_dt) {
   const int n = m.params.substeps;
   const double dt = frame_dt / n;
   const Vec3 grab_from = m.grabbed >= 0 ? Vec3(m.x.row(m.grabbed)) : Vec3::Zero();
-  for (int s = 0; s < n; ++s) m.substep(dt, s, n, grab_from);
+  m.inset_from = m.inset;
+  for (int s = 0; s < n; ++s) {
+    m.inset = m.inset_from + (m.inset_to - m.inset_from) * double(s + 1) / n;
+    m.substep(dt, s, n, grab_from);
+  }
+  m.inset = m.inset_to;
   FrameStats stats = measure();
   const double moved2 = 0.0003 * 0.0003;
   for (int i = 0; i < m.x.rows(); ++i) {
@@ -459,7 +497,7 @@ void ClothSolver::Impl::project_body() {
       if (inv_mass(i) == 0) continue;
       Vec3 q = x.row(i).transpose();
       Vec3 n;
-      const double d = body.distance(q, &n);
+      const double d = collider_distance(q, &n);
       if (d >= th) continue;
       const double nl = n.norm();
       if (!(nl > 0)) continue;
@@ -484,8 +522,8 @@ void ClothSolver::Impl::solve_body_collision() {
       Vec3 q = x.row(i).transpose();
       // Continuous part: march from the substep's start towards q by the distance bound; the
       // first point inside the body stops the motion there (no tunnelling through thin parts).
-      const double ds = body.distance(start);
-      const double dq = body.distance(q);
+      const double ds = collider_distance(start);
+      const double dq = collider_distance(q);
       const Vec3 seg = q - start;
       const double len = seg.norm();
       if (ds >= 0 && len > 0 && len >= ds + std::max(dq, 0.0)) {
@@ -494,7 +532,7 @@ void ClothSolver::Impl::solve_body_collision() {
         while (true) {
           t += std::max(d, min_step);
           if (t >= len) break;
-          d = body.distance(start + t * dir);
+          d = collider_distance(start + t * dir);
           if (d < 0) {
             q = start + t * dir;
             break;
@@ -502,7 +540,7 @@ void ClothSolver::Impl::solve_body_collision() {
         }
       }
       Vec3 n;
-      const double d = body.distance(q, &n);
+      const double d = collider_distance(q, &n);
       if (d < th) {
         const double nl = n.norm();
         if (nl > 0) {

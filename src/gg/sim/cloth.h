@@ -63,6 +63,17 @@ class ClothSolver {
   ClothSolver& operator=(ClothSolver&&) noexcept;
 
   void set_body(const MatX3d& V, const MatX3i& F);  // static collider, metres
+  // Collisions use the body eroded by `inset` metres (its signed distance plus inset: the surface
+  // moved inward along the distance gradient, thin parts such as arms shrinking toward their
+  // axes); 0 is the body itself. Statistics (measure, body_distance) still use the true body.
+  void set_body_inset(double inset);
+  // The inset moves linearly from its current value to `inset` over the substeps of the next
+  // step(), so a shrinking inset grows the body smoothly under the cloth (the drape driver's
+  // dressing phase).
+  void set_body_inset_target(double inset);
+  double body_inset() const;  // the current inset
+  // Gravity from now on (m/s^2; the constructor takes params.gravity).
+  void set_gravity(const Eigen::Vector3d& gravity);
   void set_pinned(const std::vector<int>& vertices);
   void grab(int vertex, const Eigen::Vector3d& target);  // interactive drag: vertex follows target
   void release();

@@ -18,6 +18,9 @@ DrapeResult drape(const MatX3d& V, const MatX3i& F, const MatX3d& body_V, const 
                   const std::function<void(int, const FrameStats&)>& on_frame) {
   if (options.frames < 1) throw InvalidInputError("frames must be >= 1");
   if (!(options.fps > 0)) throw InvalidInputError("fps must be > 0");
+  if (options.dressing.frames < 0 || !(options.dressing.max_inset >= 0)) {
+    throw InvalidInputError("dressing frames and maximum inset must be >= 0");
+  }
   DrapeResult r;
   const auto t0 = std::chrono::steady_clock::now();
   ClothSolver solver(V, F, options.cloth);
@@ -28,7 +31,23 @@ DrapeResult drape(const MatX3d& V, const MatX3i& F, const MatX3d& body_V, const 
       std::max(1, (options.frames + options.max_recorded_frames - 1) /
                       std::max(1, options.max_recorded_frames));
   const int n = solver.num_vertices();
+  r.initially_inside = solver.measure().penetrating;
+  const DressingOptions& dress = options.dressing;
+  if (dress.enabled && dress.frames > 0 && body_V.rows() > 0 && body_F.rows() > 0) {
+    r.dressing_inset = dressing_inset(solver, V, dress.max_inset);
+    if (r.dressing_inset > 0) {
+      r.dressing_frames = std::min(dress.frames, options.frames);
+      solver.set_body_inset(r.dressing_inset);
+      if (dress.gravity_off) solver.set_gravity(Eigen::Vector3d::Zero());
+    }
+  }
   for (int frame = 1; frame <= options.frames; ++frame) {
+    const bool dressing = frame <= r.dressing_frames;
+    if (dressing) {
+      solver.set_body_inset_target(r.dressing_inset * (1.0 - double(frame) / r.dressing_frames));
+    } else if (frame == r.dressing_frames + 1 && r.dressing_frames > 0) {
+      solver.set_gravity(options.cloth.gravity);
+    }
     const FrameStats s = solver.step(1.0 / options.fps);
     if (!solver.positions().allFinite()) {
       throw SolverError(fmt::format("cloth simulation diverged at frame {} (non-finite positions)",
@@ -36,7 +55,7 @@ DrapeResult drape(const MatX3d& V, const MatX3i& F, const MatX3d& body_V, const 
     }
     r.stats.push_back(s);
     if (on_frame) on_frame(frame, s);
-    const bool is_static = s.moving_vertices < options.static_fraction * n;
+    const bool is_static = !dressing && s.moving_vertices < options.static_fraction * n;
     const bool last = frame == options.frames || (options.until_static && is_static);
     if (frame % every == 0 || last) {
       r.recorded.push_back(solver.positions());
@@ -50,6 +69,18 @@ DrapeResult drape(const MatX3d& V, const MatX3i& F, const MatX3d& body_V, const 
   }
   r.positions = solver.positions();
   return r;
+}
+
+double dressing_inset(const ClothSolver& solver, const MatX3d& X, double max_inset) {
+  const double th = solver.params().thickness;
+  double need = 0;
+  bool inside = false;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    const double d = solver.body_distance(X.row(i).transpose());
+    if (d < 0) inside = true;
+    need = std::max(need, th - d);
+  }
+  return inside ? std::min(need, max_inset) : 0.0;
 }
 
 std::vector<std::pair<std::string, std::string>> pin_group_names() {

@@ -13,8 +13,24 @@
 
 namespace gg::sim {
 
+// The dressing phase: a garment that a fitted body still crosses (a flat garment on a rounder
+// body) would be pushed out of it toward the nearest surface, which sends vertices of the front
+// and back through the wrong side of the body. Instead the body starts eroded (its signed
+// distance offset inward, so the torso thins toward the spine and the limbs toward their axes)
+// just enough that the garment is outside it, and grows back to full size over the first frames
+// with gravity off: every vertex it reaches is pushed outward, consistently.
+struct DressingOptions {
+  bool enabled = true;
+  int frames = 24;  // frames over which the body grows back (part of DrapeOptions::frames)
+  // The starting inset is the deepest garment vertex's depth inside the body plus the collision
+  // thickness, at most this (m); vertices deeper still are pushed out as any penetration is.
+  double max_inset = 0.10;
+  bool gravity_off = true;  // no gravity while the body grows
+};
+
 struct DrapeOptions {
   ClothParams cloth;
+  DressingOptions dressing;
   int frames = 120;   // frames to run (the maximum with until_static)
   double fps = 24;    // frames per second
   bool until_static = false;
@@ -32,7 +48,17 @@ struct DrapeResult {
   bool reached_static = false;
   int static_frame = 0;             // the frame at which it was static (0: never)
   double setup_ms = 0;              // solver and body distance grid set-up
+  // The dressing phase: the starting inset (m; 0 when the garment was outside the body or
+  // dressing was off), its frames, and the garment vertices inside the body at the start.
+  double dressing_inset = 0;
+  int dressing_frames = 0;
+  int initially_inside = 0;
 };
+
+// The starting inset of the dressing phase for garment positions X (m) around a solver's body:
+// the deepest vertex's depth inside the body plus the collision thickness, capped at max_inset;
+// 0 when no vertex is closer to the body than the thickness.
+double dressing_inset(const ClothSolver& solver, const MatX3d& X, double max_inset);
 
 // V, F: welded garment (m); body_V, body_F: the collider (m; may be empty); pinned: vertex
 // indices into V. on_frame(frame, stats) is called after each frame (1-based). Throws SolverError

@@ -167,6 +167,8 @@ SimulateSummary run_simulate(const SimulateOptions& o) {
                    {"substeps", c.substeps},
                    {"sdf_cell_m", c.sdf_cell}};
     j["setup_ms"] = r.setup_ms;
+    j["dressing"] = {{"frames", r.dressing_frames}, {"inset_m", r.dressing_inset},
+                     {"initially_inside", r.initially_inside}};
     j["frames_run"] = r.stats.size();
     j["until_static"] = o.drape.until_static;
     j["reached_static"] = r.reached_static;
