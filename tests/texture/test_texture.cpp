@@ -1,5 +1,7 @@
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -209,6 +211,55 @@ TEST(FillAtlas, PadGrowsExactlyTheRequestedTexels) {
   pad_atlas(&atlas, &filled, 3);
   EXPECT_EQ(cv::countNonZero(filled), 7 * 7);
   EXPECT_EQ(atlas.at<cv::Vec3b>(19, 13), cv::Vec3b(10, 20, 30));
+}
+
+// The definition of pad_atlas, one full scan per pass: the frontier sweep must match it exactly.
+static void pad_atlas_full_scan(cv::Mat* atlas, cv::Mat* filled, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<std::pair<cv::Point, cv::Vec3b>> next;
+    for (int y = 0; y < atlas->rows; ++y)
+      for (int x = 0; x < atlas->cols; ++x) {
+        if (filled->at<uchar>(y, x)) continue;
+        int cnt = 0;
+        cv::Vec3i s(0, 0, 0);
+        for (int yy = std::max(0, y - 1); yy <= std::min(atlas->rows - 1, y + 1); ++yy)
+          for (int xx = std::max(0, x - 1); xx <= std::min(atlas->cols - 1, x + 1); ++xx)
+            if (filled->at<uchar>(yy, xx)) {
+              s += cv::Vec3i(atlas->at<cv::Vec3b>(yy, xx));
+              ++cnt;
+            }
+        if (cnt == 0) continue;
+        next.push_back({{x, y}, cv::Vec3b(cv::saturate_cast<uchar>((s[0] + cnt / 2) / cnt),
+                                          cv::saturate_cast<uchar>((s[1] + cnt / 2) / cnt),
+                                          cv::saturate_cast<uchar>((s[2] + cnt / 2) / cnt))});
+      }
+    if (next.empty()) break;
+    for (const auto& [p, v] : next) {
+      atlas->at<cv::Vec3b>(p) = v;
+      filled->at<uchar>(p) = 255;
+    }
+  }
+}
+
+TEST(FillAtlas, PadMatchesTheFullScanDefinition) {
+  cv::RNG rng(7);
+  for (const int iterations : {1, 4, 200}) {
+    cv::Mat atlas(61, 83, CV_8UC3), filled = cv::Mat::zeros(61, 83, CV_8U);
+    rng.fill(atlas, cv::RNG::UNIFORM, 0, 256);
+    for (int i = 0; i < 12; ++i)
+      cv::circle(filled, {rng.uniform(0, 83), rng.uniform(0, 61)}, rng.uniform(1, 6), 255, -1);
+    filled.at<uchar>(0, 82) = 255;  // a texel on the border
+    cv::Mat a1 = atlas.clone(), f1 = filled.clone(), a2 = atlas.clone(), f2 = filled.clone();
+    pad_atlas(&a1, &f1, iterations);
+    pad_atlas_full_scan(&a2, &f2, iterations);
+    EXPECT_EQ(cv::countNonZero(f1 != f2), 0) << iterations;
+    cv::Mat diff;
+    cv::absdiff(a1, a2, diff);
+    EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << iterations;
+    if (iterations == 200) {
+      EXPECT_EQ(cv::countNonZero(f1), 61 * 83);
+    }
+  }
 }
 
 TEST(FillAtlas, HarmonicColoursInterpolateBetweenPaintedEnds) {

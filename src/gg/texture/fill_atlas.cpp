@@ -1,5 +1,8 @@
 #include "gg/texture/fill_atlas.h"
 
+#include <cstdint>
+#include <vector>
+
 #include <Eigen/SparseCholesky>
 
 #include "gg/core/errors.h"
@@ -90,40 +93,69 @@ void pad_atlas(cv::Mat* atlas, cv::Mat* filled, int iterations) {
   if (atlas->type() != CV_8UC3 || filled->type() != CV_8U || atlas->size() != filled->size())
     throw InvalidInputError("pad_atlas: need an 8-bit BGR atlas and an 8-bit mask of its size");
   const int W = atlas->cols, H = atlas->rows;
-  std::vector<std::pair<int, int>> frontier;
-  for (int it = 0; it < iterations; ++it) {
-    frontier.clear();
-    std::vector<cv::Vec3b> values;
-    for (int y = 0; y < H; ++y) {
-      const uchar* m = filled->ptr<uchar>(y);
-      for (int x = 0; x < W; ++x) {
-        if (m[x]) continue;
-        int cnt = 0;
-        cv::Vec3i s(0, 0, 0);
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int yy = y + dy;
-          if (yy < 0 || yy >= H) continue;
-          const uchar* mm = filled->ptr<uchar>(yy);
-          const cv::Vec3b* aa = atlas->ptr<cv::Vec3b>(yy);
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = x + dx;
-            if (xx < 0 || xx >= W || !mm[xx]) continue;
-            s += cv::Vec3i(aa[xx]);
-            ++cnt;
-          }
+  // A frontier sweep: after a pass, every unfilled texel with a filled neighbour touches a texel
+  // that pass filled (the others were filled by it), so each pass only looks at the neighbours of
+  // the previous one. Values are computed from the state before the pass and written after it,
+  // as a full scan would: the result is the same, at a cost proportional to the texels padded
+  // (the painter pads a whole view, hundreds of passes over a mostly finished image).
+  std::vector<std::uint8_t> queued(std::size_t(W) * H, 0);
+  std::vector<int> candidates, frontier;
+  std::vector<cv::Vec3b> values;
+  auto queue_neighbours = [&](int x, int y) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = y + dy;
+      if (yy < 0 || yy >= H) continue;
+      const uchar* mm = filled->ptr<uchar>(yy);
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xx = x + dx;
+        if (xx < 0 || xx >= W || mm[xx]) continue;
+        std::uint8_t& q = queued[std::size_t(yy) * W + xx];
+        if (!q) {
+          q = 1;
+          candidates.push_back(yy * W + xx);
         }
-        if (cnt == 0) continue;
-        frontier.emplace_back(x, y);
-        values.emplace_back(cv::saturate_cast<uchar>((s[0] + cnt / 2) / cnt),
-                            cv::saturate_cast<uchar>((s[1] + cnt / 2) / cnt),
-                            cv::saturate_cast<uchar>((s[2] + cnt / 2) / cnt));
       }
     }
-    if (frontier.empty()) break;
-    for (std::size_t i = 0; i < frontier.size(); ++i) {
-      atlas->at<cv::Vec3b>(frontier[i].second, frontier[i].first) = values[i];
-      filled->at<uchar>(frontier[i].second, frontier[i].first) = 255;
+  };
+  // First pass: every unfilled texel next to a filled one.
+  for (int y = 0; y < H && iterations > 0; ++y) {
+    const uchar* m = filled->ptr<uchar>(y);
+    for (int x = 0; x < W; ++x)
+      if (m[x]) queue_neighbours(x, y);
+  }
+  for (int it = 0; it < iterations && !candidates.empty(); ++it) {
+    frontier.clear();
+    values.clear();
+    for (const int c : candidates) {
+      const int x = c % W, y = c / W;
+      queued[std::size_t(c)] = 0;
+      int cnt = 0;
+      cv::Vec3i s(0, 0, 0);
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= H) continue;
+        const uchar* mm = filled->ptr<uchar>(yy);
+        const cv::Vec3b* aa = atlas->ptr<cv::Vec3b>(yy);
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx;
+          if (xx < 0 || xx >= W || !mm[xx]) continue;
+          s += cv::Vec3i(aa[xx]);
+          ++cnt;
+        }
+      }
+      if (cnt == 0) continue;
+      frontier.push_back(c);
+      values.emplace_back(cv::saturate_cast<uchar>((s[0] + cnt / 2) / cnt),
+                          cv::saturate_cast<uchar>((s[1] + cnt / 2) / cnt),
+                          cv::saturate_cast<uchar>((s[2] + cnt / 2) / cnt));
     }
+    for (std::size_t i = 0; i < frontier.size(); ++i) {
+      const int x = frontier[i] % W, y = frontier[i] / W;
+      atlas->at<cv::Vec3b>(y, x) = values[i];
+      filled->at<uchar>(y, x) = 255;
+    }
+    candidates.clear();
+    for (const int c : frontier) queue_neighbours(c % W, c / W);
   }
 }
 
