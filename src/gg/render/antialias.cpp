@@ -158,58 +158,55 @@ void screen_positions(const Eigen::Ref<const MatX4d>& clip, int W, int H,
 
 }  // namespace
 
-// Crossings of the last forward pass, each pair analysed once: pair 2 * pix is (pix, pix + 1),
-// pair 2 * pix + 1 is (pix, pix + W). index[pair] is the position in the list of the chunk of rows
-// holding pix, or -1; lists are filled in pixel order within a chunk, so nothing depends on the
-// thread count.
+// Crossings of the last forward pass, each pair analysed once, listed per chunk of
+// kRowsPerChunk rows in pixel order (pair (pix, pix + 1) before (pix, pix + W)), so nothing
+// depends on the thread count. A crossing touches pixels of its chunk's rows and at most the
+// first row of the next chunk, so the chunks of one parity never touch the same pixel: blending
+// and its backward run over the crossing lists, even chunks in parallel, then odd ones.
 struct Antialiaser::Impl {
   int width = 0, height = 0;
+  std::size_t chunks = 0;
   std::vector<Eigen::Vector2d> screen;
   std::vector<std::vector<Crossing>> lists;
-  std::vector<int> index;
   render_detail::GradientScatter<2> scatter;
 
   void analyse(const Context& ctx) {
     const int W = width, H = height;
-    const std::size_t nc = num_chunks(H, kRowsPerChunk);
-    if (lists.size() < nc) lists.resize(nc);
-    index.resize(2 * std::size_t(W) * H);
+    chunks = num_chunks(H, kRowsPerChunk);
+    if (lists.size() < chunks) lists.resize(chunks);
     parallel_chunks(H, kRowsPerChunk, [&](std::size_t chunk, std::size_t b, std::size_t e) {
       auto& out = lists[chunk];
       out.clear();
       Crossing c;
+      const int* tri = ctx.rast.tri.data();
       for (int y = int(b); y < int(e); ++y) {
+        const std::size_t row = std::size_t(y) * W;
+        const bool last_row = y + 1 >= H;
         for (int x = 0; x < W; ++x) {
-          const std::size_t pix = std::size_t(y) * W + x;
-          int& ih = index[2 * pix];
-          int& iv = index[2 * pix + 1];
-          ih = iv = -1;
-          if (x + 1 < W && analyse_pair(ctx, W, pix, pix + 1, 0, &c)) {
-            ih = int(out.size());
+          const std::size_t pix = row + x;
+          const int t = tri[pix];
+          // Most pairs have one triangle (or background) on both sides: nothing to analyse.
+          if (x + 1 < W && tri[pix + 1] != t && analyse_pair(ctx, W, pix, pix + 1, 0, &c))
             out.push_back(c);
-          }
-          if (y + 1 < H && analyse_pair(ctx, W, pix, pix + W, 1, &c)) {
-            iv = int(out.size());
+          if (!last_row && tri[pix + W] != t && analyse_pair(ctx, W, pix, pix + W, 1, &c))
             out.push_back(c);
-          }
         }
       }
     });
   }
 
-  // Calls f(crossing) for each of the up to four pairs of pixel (x, y) that have a crossing.
+  // Calls f(chunk, crossing) for every crossing, the chunks of one parity in parallel.
   template <typename Fn>
-  void for_each_pair(int x, int y, Fn&& f) const {
-    const int W = width, H = height;
-    const std::size_t pix = std::size_t(y) * W + x;
-    auto visit = [&](std::size_t pair, int row) {
-      const int i = index[pair];
-      if (i >= 0) f(lists[row / kRowsPerChunk][i]);
-    };
-    if (x > 0) visit(2 * (pix - 1), y);
-    if (x + 1 < W) visit(2 * pix, y);
-    if (y > 0) visit(2 * (pix - W) + 1, y - 1);
-    if (y + 1 < H) visit(2 * pix + 1, y);
+  void for_each_crossing(Fn&& f) const {
+    for (std::size_t parity = 0; parity < 2; ++parity) {
+      const std::size_t n = (chunks + 1 - parity) / 2;
+      parallel_for(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          const std::size_t chunk = 2 * i + parity;
+          for (const Crossing& c : lists[chunk]) f(chunk, c);
+        }
+      }, 1);
+    }
   }
 };
 
@@ -249,21 +246,13 @@ void Antialiaser::forward(const std::vector<double>& color, int channels,
   const Context ctx{rast, F, topology, m.screen};
   m.analyse(ctx);
   *out = color;
-  parallel_for(H, [&](std::size_t b, std::size_t e) {
-    for (int y = int(b); y < int(e); ++y) {
-      for (int x = 0; x < W; ++x) {
-        const std::size_t pix = std::size_t(y) * W + x;
-        m.for_each_pair(x, y, [&](const Crossing& c) {
-          std::size_t recv, src;
-          double w, dw;
-          receiver(c, &recv, &src, &w, &dw);
-          if (recv != pix) return;
-          for (int ch = 0; ch < C; ++ch)
-            (*out)[pix * C + ch] += w * (color[src * C + ch] - color[pix * C + ch]);
-        });
-      }
-    }
-  }, 4);
+  m.for_each_crossing([&](std::size_t, const Crossing& c) {
+    std::size_t recv, src;
+    double w, dw;
+    receiver(c, &recv, &src, &w, &dw);
+    for (int ch = 0; ch < C; ++ch)
+      (*out)[recv * C + ch] += w * (color[src * C + ch] - color[recv * C + ch]);
+  });
 }
 
 void Antialiaser::backward(const std::vector<double>& color, int channels,
@@ -274,38 +263,28 @@ void Antialiaser::backward(const std::vector<double>& color, int channels,
   if (d_out.size() != std::size_t(W) * H * C || color.size() != d_out.size())
     throw InvalidInputError("antialias_backward: buffer sizes do not match the image");
   *d_color = d_out;
-  m.scatter.reset(num_chunks(H, kRowsPerChunk));
-  parallel_chunks(H, kRowsPerChunk, [&](std::size_t chunk, std::size_t b, std::size_t e) {
-    for (int y = int(b); y < int(e); ++y) {
-      for (int x = 0; x < W; ++x) {
-        const std::size_t pix = std::size_t(y) * W + x;
-        m.for_each_pair(x, y, [&](const Crossing& c) {
-          std::size_t recv, src;
-          double w, dw;
-          receiver(c, &recv, &src, &w, &dw);
-          if (recv == pix) {
-            double gw = 0.0;
-            for (int ch = 0; ch < C; ++ch) {
-              const double g = d_out[pix * C + ch];
-              (*d_color)[pix * C + ch] -= w * g;
-              gw += g * (color[src * C + ch] - color[pix * C + ch]);
-            }
-            const double gx = gw * dw * c.dt * c.sgn;  // dL/d(crossing position along the pair)
-            if (gx == 0.0) return;
-            const double ga_along = gx * (1.0 - c.r), gb_along = gx * c.r;
-            const double ga_across = -gx * c.k * (1.0 - c.r), gb_across = -gx * c.k * c.r;
-            if (c.axis == 0) {
-              m.scatter.add(chunk, c.va, {ga_along, ga_across});
-              m.scatter.add(chunk, c.vb, {gb_along, gb_across});
-            } else {
-              m.scatter.add(chunk, c.va, {ga_across, ga_along});
-              m.scatter.add(chunk, c.vb, {gb_across, gb_along});
-            }
-          } else {  // this pixel is the source of the blend
-            for (int ch = 0; ch < C; ++ch) (*d_color)[pix * C + ch] += w * d_out[recv * C + ch];
-          }
-        });
-      }
+  m.scatter.reset(m.chunks);
+  m.for_each_crossing([&](std::size_t chunk, const Crossing& c) {
+    std::size_t recv, src;
+    double w, dw;
+    receiver(c, &recv, &src, &w, &dw);
+    double gw = 0.0;
+    for (int ch = 0; ch < C; ++ch) {
+      const double g = d_out[recv * C + ch];
+      (*d_color)[recv * C + ch] -= w * g;
+      (*d_color)[src * C + ch] += w * g;
+      gw += g * (color[src * C + ch] - color[recv * C + ch]);
+    }
+    const double gx = gw * dw * c.dt * c.sgn;  // dL/d(crossing position along the pair)
+    if (gx == 0.0) return;
+    const double ga_along = gx * (1.0 - c.r), gb_along = gx * c.r;
+    const double ga_across = -gx * c.k * (1.0 - c.r), gb_across = -gx * c.k * c.r;
+    if (c.axis == 0) {
+      m.scatter.add(chunk, c.va, {ga_along, ga_across});
+      m.scatter.add(chunk, c.vb, {gb_along, gb_across});
+    } else {
+      m.scatter.add(chunk, c.va, {ga_across, ga_along});
+      m.scatter.add(chunk, c.vb, {gb_across, gb_along});
     }
   });
   m.scatter.merge([&](int v, const std::array<double, 2>& g) {
