@@ -9,6 +9,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
+#include "gg/core/parallel.h"
 #include "gg/core/rng.h"
 #include "gg/deform/adam.h"
 #include "gg/deform/convergence.h"
@@ -145,14 +146,24 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     const std::vector<Camera> cams = RenderLoss2D(GF, bank_opts).sample_views(cam_rng);
     std::vector<TargetView> coarse_bank;
     const bool coarse = cfg.coarse_view_size > 0 && cfg.stop_window > 0;
-    MeshRenderer guide_renderer(GF);  // one edge topology of the guide for every view
-    for (const Camera& cam : cams) {
-      bank.push_back(guide_renderer.render(G, cam, ropts.render));
-      if (!coarse) continue;
-      Camera small = cam;
-      small.width = small.height = cfg.coarse_view_size;
-      coarse_bank.push_back(guide_renderer.render(G, small, ropts.render));
-    }
+    bank.resize(cams.size());
+    if (coarse) coarse_bank.resize(cams.size());
+    // One edge topology of the guide for every view; the views are independent, so groups of
+    // them render in parallel, each group with its own renderer (copies share the topology).
+    const MeshRenderer guide_renderer(GF);
+    const std::size_t groups = std::min<std::size_t>(cams.size(), std::size_t(std::max(1, num_threads())));
+    parallel_for(groups, [&](std::size_t gb, std::size_t ge) {
+      for (std::size_t g = gb; g < ge; ++g) {
+        MeshRenderer r = guide_renderer;
+        for (std::size_t i = g; i < cams.size(); i += groups) {
+          bank[i] = r.render(G, cams[i], ropts.render);
+          if (!coarse) continue;
+          Camera small = cams[i];
+          small.width = small.height = cfg.coarse_view_size;
+          coarse_bank[i] = r.render(G, small, ropts.render);
+        }
+      }
+    }, 1);
     objective.add(std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank), std::move(coarse_bank)));
     objective.add_seconds("guide_views", seconds_since(t0));
   }

@@ -50,27 +50,36 @@ void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Re
   setup_.resize(nf);
   const double W = width, H = height;
 
+  // Per-vertex projection and snapping, shared by the (about six) faces around each vertex.
+  const std::size_t nv = std::size_t(clip.rows());
+  verts_.resize(nv);
+  parallel_for(nv, [&](std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v) {
+      VertexSetup& s = verts_[v];
+      const auto p = clip.row(Eigen::Index(v));
+      const double w = p[3];
+      s.ok = (w > 0.0) && !(p[2] < -w);
+      s.sx = (p[0] / w + 1.0) * 0.5 * W;
+      s.sy = (1.0 - p[1] / w) * 0.5 * H;
+      s.sz = p[2] / w;
+      if (!(std::abs(s.sx) < kGuardPixels && std::abs(s.sy) < kGuardPixels)) s.ok = false;
+      if (!s.ok) continue;
+      s.X = std::llround(s.sx * kOne);
+      s.Y = std::llround(s.sy * kOne);
+    }
+  }, 2048);
+
   parallel_for(nf, [&](std::size_t b, std::size_t e) {
     for (std::size_t fi = b; fi < e; ++fi) {
       TriSetup& t = setup_[fi];
       t.valid = false;
-      double sx[3], sy[3], sz[3];
-      bool inside = true;
-      for (int k = 0; k < 3; ++k) {
-        const auto p = clip.row(F(fi, k));
-        const double w = p[3];
-        if (!(w > 0.0) || p[2] < -w) inside = false;
-        sx[k] = (p[0] / w + 1.0) * 0.5 * W;
-        sy[k] = (1.0 - p[1] / w) * 0.5 * H;
-        sz[k] = p[2] / w;
-        if (!(std::abs(sx[k]) < kGuardPixels && std::abs(sy[k]) < kGuardPixels)) inside = false;
-      }
-      if (!inside) continue;
-      std::int64_t X[3], Y[3];
-      for (int k = 0; k < 3; ++k) {
-        X[k] = std::llround(sx[k] * kOne);
-        Y[k] = std::llround(sy[k] * kOne);
-      }
+      const VertexSetup& q0 = verts_[F(fi, 0)];
+      const VertexSetup& q1 = verts_[F(fi, 1)];
+      const VertexSetup& q2 = verts_[F(fi, 2)];
+      if (!(q0.ok && q1.ok && q2.ok)) continue;
+      const double sx[3] = {q0.sx, q1.sx, q2.sx}, sy[3] = {q0.sy, q1.sy, q2.sy};
+      const double sz[3] = {q0.sz, q1.sz, q2.sz};
+      const std::int64_t X[3] = {q0.X, q1.X, q2.X}, Y[3] = {q0.Y, q1.Y, q2.Y};
       std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
       if (area == 0) continue;
       int o[3] = {0, 1, 2};

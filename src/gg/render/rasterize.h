@@ -59,7 +59,13 @@ class Rasterizer {
     int x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // inclusive pixel bounding box
     double za = 0, zb = 0, zc = 0;          // depth plane in continuous pixel coordinates
   };
+  struct VertexSetup {
+    bool ok = false;                // in front of the camera and inside the fixed-point range
+    double sx = 0, sy = 0, sz = 0;  // continuous pixel coordinates and NDC depth
+    std::int64_t X = 0, Y = 0;      // snapped (fixed point)
+  };
   int tile_size_;
+  std::vector<VertexSetup> verts_;
   std::vector<TriSetup> setup_;
   std::vector<std::vector<int>> bins_;
   render_detail::GradientScatter<4> scatter_;

@@ -31,11 +31,21 @@ std::vector<Camera> RenderLoss2D::sample_views(Rng& rng) const {
 
 double RenderLoss2D::value_and_grad(const Eigen::Ref<const MatX3d>& V,
                                     const std::vector<TargetView>& targets, MatX3d* dE_dV) {
+  std::vector<const TargetView*> p;
+  p.reserve(targets.size());
+  for (const TargetView& t : targets) p.push_back(&t);
+  return value_and_grad_refs(V, p, dE_dV);
+}
+
+double RenderLoss2D::value_and_grad_refs(const Eigen::Ref<const MatX3d>& V,
+                                         const std::vector<const TargetView*>& targets,
+                                         MatX3d* dE_dV) {
   const std::size_t K = targets.size();
   if (K == 0) throw InvalidInputError("RenderLoss2D: no target views");
-  for (const TargetView& t : targets) {
-    check_image(t.rgb, t.camera, 3, "target RGB image");
-    check_image(t.alpha, t.camera, 1, "target alpha image");
+  for (const TargetView* t : targets) {
+    if (!t) throw InvalidInputError("RenderLoss2D: null target view");
+    check_image(t->rgb, t->camera, 3, "target RGB image");
+    check_image(t->alpha, t->camera, 1, "target alpha image");
   }
   while (renderers_.size() < K) renderers_.push_back(renderers_.front());
   grads_.resize(K);
@@ -45,7 +55,7 @@ double RenderLoss2D::value_and_grad(const Eigen::Ref<const MatX3d>& V,
   parallel_for(K, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       std::vector<double>& d_img = d_images_[k];
-      const TargetView& t = targets[k];
+      const TargetView& t = *targets[k];
       MeshRenderer& r = renderers_[k];
       const std::vector<double>& img = r.forward(V, t.camera, options_.render);
       const std::size_t np = std::size_t(t.camera.width) * t.camera.height;

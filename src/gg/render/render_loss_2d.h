@@ -37,6 +37,9 @@ class RenderLoss2D {
   // does not depend on the thread count. |x| has subgradient 0 at x = 0.
   double value_and_grad(const Eigen::Ref<const MatX3d>& V, const std::vector<TargetView>& targets,
                         MatX3d* dE_dV);
+  // The same over targets held elsewhere (e.g. views drawn from a bank, which are not copied).
+  double value_and_grad_refs(const Eigen::Ref<const MatX3d>& V,
+                             const std::vector<const TargetView*>& targets, MatX3d* dE_dV);
 
   // E = mean over pixels of |alpha - mask| for a 1-channel mask of camera.width x camera.height
   // (values in [0, 1]). Writes dE/dV when grad is not null, and when iou is not null the IoU of

@@ -25,12 +25,12 @@ void MultiViewRenderTerm::use_coarse(bool coarse) {
 
 double MultiViewRenderTerm::unweighted(const LossState& state, MatX3d* grad, LossLog&) {
   if (!state.rng) throw InvalidInputError("2d term: needs a random stream to draw its views");
-  std::vector<TargetView> targets;
+  std::vector<const TargetView*> targets;
   for (int k = 0; k < loss_.options().views; ++k) {
     const std::size_t i = std::size_t(state.rng->next() % bank_.size());
-    targets.push_back(coarse_ ? coarse_bank_[i] : bank_[i]);
+    targets.push_back(coarse_ ? &coarse_bank_[i] : &bank_[i]);
   }
-  return loss_.value_and_grad(state.V, targets, grad);
+  return loss_.value_and_grad_refs(state.V, targets, grad);
 }
 
 SilhouetteTerm::SilhouetteTerm(const Eigen::Ref<const MatX3i>& F, const RenderLossOptions& options,
