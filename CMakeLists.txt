@@ -41,7 +41,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # libcpp-httpli
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-include(cmake/web.cmake)  # the three.js viewer bundle (web/) and gg_embed_file
+include(cmake/web.cmake)  # the viewer and studio bundles (web/, one esbuild step) and gg_embed_file
 find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
 find_library(CSV_LIBRARY csv REQUIRED)
 add_library(gg_libcsv INTERFACE)
@@ -105,7 +105,9 @@ add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(garmentgen PRIVATE gg_templates gg_body gg_serve gg_sim gg_batch gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 
-include(web/studio/studio.cmake)
+if(TARGET gg_web)
+  add_dependencies(garmentgen gg_web)  # serve needs the page beside the binary
+endif()
 
 if(GG_BUILD_TESTS)
   enable_testing()

@@ -9,8 +9,8 @@ DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libna
   libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libjpeg62-turbo-dev \
   clang libclang-rt-14-dev libcpp-httplib-dev chromium libcsv-dev slurm-wlm munge libcgal-dev libzip-dev \
   zlib1g-dev blender python3-numpy
-# Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
-# node/npm is on the PATH already.
+# Node.js builds the web bundles and runs the glTF validator and the browser test; Debian's
+# nodejs/npm are installed only when no node/npm is on the PATH already.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)
 
 .PHONY: all deps build test demo bench fuzz format clean
@@ -24,14 +24,11 @@ deps:
 	  SUDO=$$( [ "$$(id -u)" -eq 0 ] || echo sudo ); \
 	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
 	fi
-	@if [ ! -f tools/node_modules/gltf-validator/package.json ] || [ ! -f tools/node_modules/playwright-core/package.json ]; then \
-	  (cd tools && npm install --no-audit --no-fund --silent) || { echo "error: npm install in tools/ failed; the GLB validation tests and the studio browser test need it" >&2; exit 1; }; \
-	fi
-	@if [ ! -f web/studio/node_modules/three/package.json ] || [ ! -x web/studio/node_modules/.bin/esbuild ]; then \
-	  (cd web/studio && npm install --no-audit --no-fund --silent) || echo "warning: npm install in web/studio/ failed; the studio page will not be built"; \
-	fi
-	@if [ ! -x web/node_modules/.bin/esbuild ] || [ ! -f web/node_modules/three/package.json ]; then \
-	  (cd web && npm ci --no-audit --no-fund --silent) || echo "warning: npm ci in web/ failed; report.html will have no 3D view"; \
+	@# One npm set-up (package.json at the root): three.js + esbuild for the web bundles, gltf-validator
+	@# and playwright-core for the tests. Reinstalled when the lock file is newer than the install.
+	@if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ] || \
+	   [ ! -x node_modules/.bin/esbuild ]; then \
+	  npm ci --no-audit --no-fund --silent || { echo "error: npm ci failed; the web viewer, the studio page and the tests that validate GLB files or drive the browser need it" >&2; exit 1; }; \
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt:

@@ -1,5 +1,5 @@
 // Validates a .glb / .gltf file with the Khronos glTF validator (npm package gltf-validator,
-// installed in tools/node_modules by `npm install`). Prints the issue counts and the errors;
+// in the repository's node_modules, installed by `make deps`). Prints the issue counts and the errors;
 // exits 0 when the file has no errors, 1 when it has, 2 on usage or set-up problems.
 import { readFile } from 'node:fs/promises';
 import { createRequire } from 'node:module';
@@ -19,7 +19,7 @@ let validator;
 try {
   validator = require('gltf-validator');
 } catch (e) {
-  console.error(`gltf-validator is not installed in ${here}/node_modules (run npm install there)`);
+  console.error(`gltf-validator is not installed in ${path.dirname(here)}/node_modules (run make deps)`);
   process.exit(2);
 }
 

@@ -163,8 +163,12 @@ void register_generate(CLI::App& app) {
   cmd->add_option("--enhance-timeout", a->o.enhance_timeout_s, "Seconds before one --enhance-cmd run is killed")
       ->capture_default_str()
       ->check(positive_finite());
-  cmd->add_option("--body", a->o.body,
+  CLI::Option* body = cmd->add_option("--body", a->o.body,
                   "After texturing, fit this body (default, FILE.npz or a body mesh) and drape the garment on it");
+  cmd->add_option("--drape-frames", a->o.drape_frames, "With --body: frames of the drape, 24 per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2400))
+      ->needs(body);
   cmd->add_option("--template-units", a->o.template_units,
                   "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
   cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")

@@ -67,7 +67,7 @@ nlohmann::json read_json(const fs::path& p) {
 
 bool validator_available() {
   const fs::path tools(GG_TOOLS_DIR);
-  return fs::exists(tools / "node_modules/gltf-validator/package.json") &&
+  return fs::exists(tools.parent_path() / "node_modules/gltf-validator/package.json") &&
          std::system("node --version > /dev/null 2>&1") == 0;
 }
 

@@ -158,8 +158,8 @@ TEST(Gltf, BadInputNamesTheFile) {
 TEST(Gltf, WrittenGlbPassesKhronosValidator) {
   const fs::path tools = fs::path(GG_SOURCE_DIR) / "tools";
   // CI must fail, not skip, when the validator is missing: `make deps` installs it.
-  ASSERT_TRUE(fs::exists(tools / "node_modules/gltf-validator/package.json"))
-      << "gltf-validator is not installed in " << tools << "/node_modules (run `make deps`)";
+  ASSERT_TRUE(fs::exists(fs::path(GG_SOURCE_DIR) / "node_modules/gltf-validator/package.json"))
+      << "gltf-validator is not installed in " << GG_SOURCE_DIR << "/node_modules (run `make deps`)";
   ASSERT_EQ(std::system("node --version > /dev/null 2>&1"), 0) << "node is not on PATH (run `make deps`)";
   TempDir dir;
   gg::GlbWriteOptions opt;

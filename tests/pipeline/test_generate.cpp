@@ -135,8 +135,9 @@ TEST(Generate, PhotoToGarmentInTheImageFrame) {
   // The Khronos validator: no errors, no warnings.
   const fs::path tools = fs::path(GG_SOURCE_DIR) / "tools";
   // make deps installs it; a missing validator fails here rather than skipping the check.
-  EXPECT_TRUE(fs::exists(tools / "node_modules/gltf-validator/package.json")) << "run make deps";
-  if (fs::exists(tools / "node_modules/gltf-validator/package.json")) {
+  const fs::path validator = fs::path(GG_SOURCE_DIR) / "node_modules/gltf-validator/package.json";
+  EXPECT_TRUE(fs::exists(validator)) << "run make deps";
+  if (fs::exists(validator)) {
     const std::string cmd = "node \"" + (tools / "validate_gltf.mjs").string() + "\" \"" +
                             (o.out / "garment.glb").string() + "\" > \"" + (d / "validator.txt").string() + "\" 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);

@@ -1,4 +1,4 @@
-// Browser test of the studio page: Playwright (npm playwright-core from tools/node_modules) driving
+// Browser test of the studio page: Playwright (npm playwright-core from the repository's node_modules) driving
 // Debian's chromium headless (WebGL through SwiftShader) against a `garmentgen serve` started on a
 // free port. Uploads a drawn picture, waits for the job, checks the canvas shows the garment in
 // every view mode, pulls the cloth (vertices move, then settle; frames per second measured), and
@@ -21,7 +21,7 @@ let chromium;
 try {
   ({ chromium } = require('playwright-core'));
 } catch (e) {
-  console.error(`FAIL: playwright-core is not installed in ${toolsDir}/node_modules (make deps)`);
+  console.error(`FAIL: playwright-core is not installed in ${path.dirname(path.resolve(toolsDir))}/node_modules (make deps)`);
   process.exit(1);
 }
 const chromiumPath = '/usr/bin/chromium';

@@ -1,14 +1,20 @@
 // The studio's JSON API over real HTTP (cpp-httplib's client): every error path of docs/SERVE.md,
 // the job queue with a stand-in program, cancellation, persistence across restarts, server-sent
 // events, and a client that goes away mid-stream.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstring>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "gg/io/mesh_io.h"
 #include "gg/pipeline/example_image.h"
+#include "gg/pipeline/template_library.h"
 #include "serve/serve_fixture.h"
 
 using namespace gg_test;
@@ -290,7 +296,7 @@ TEST(ServeApi, GenerateJobStreamsProgressAndPersists) {
 
     r = post_job(*c, {{"image", png_bytes(200), "shirt.png", "image/png"},
                       {"template", "tshirt", "", ""},
-                      {"options", R"({"iterations": 12, "texture_size": 128})", "", ""}});
+                      {"options", R"({"iterations": 12, "texture_size": 128, "body": "none"})", "", ""}});
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 201) << r->body;
     id = json::parse(r->body)["id"];
@@ -392,4 +398,189 @@ TEST(ServeApi, GenerateJobStreamsProgressAndPersists) {
   ASSERT_TRUE(glb);
   EXPECT_EQ(glb->status, 200);
   EXPECT_EQ(glb->body.substr(0, 4), "glTF");
+}
+
+// Probes a new user made that the tests above did not contain.
+namespace {
+
+// A raw connection that sends `request` and then only holds the socket open.
+int open_raw(int port, const std::string& request) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd < 0 || connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+  if (send(fd, request.data(), request.size(), 0) != static_cast<ssize_t>(request.size())) return -1;
+  return fd;
+}
+
+// The status line's code of what the server answers on a raw connection (0: nothing in 10 s).
+int raw_status(int fd) {
+  timeval tv{10, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char buf[512];
+  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
+  if (n <= 12) return 0;
+  buf[n] = 0;
+  return std::atoi(buf + 9);  // "HTTP/1.1 429 ..."
+}
+
+}  // namespace
+
+TEST(ServeApiProbes, NamesThatAreNotUtf8AreRefusedNotAnInternalError) {
+  const fs::path d = fresh_dir("utf8");
+  gg::serve::ServeOptions o = options_in(d);
+  o.garmentgen = sleepy_program(d);
+  RunningServer s(o);
+  auto c = s.client();
+  const auto r = post_job(*c, {{"image", png_bytes(120), "p.png", "image/png"}});
+  ASSERT_TRUE(r);
+  const std::string id = json::parse(r->body)["id"];
+  // Overlong UTF-8 for "../" (a classic traversal spelling) and a lone continuation byte.
+  expect_error(c->Get("/api/jobs/" + id + "/files/%c0%ae%c0%ae%2fjob.json"), 400, "overlong dots");
+  expect_error(c->Get("/api/jobs/" + id + "/files/%80"), 400, "lone continuation byte");
+  expect_error(c->Get("/static/%ff%fe"), 404, "page file not UTF-8");
+  expect_error(c->Get("/api/templates/%c0%ae/thumbnail.png"), 404, "template not UTF-8");
+  expect_error(c->Get("/api/jobs/%e2%80%ae"), 400, "job id not hex");
+}
+
+TEST(ServeApiProbes, RequestBodiesNeedAContentLength) {
+  const fs::path d = fresh_dir("length");
+  gg::serve::ServeOptions o = options_in(d);
+  o.garmentgen = sleepy_program(d);
+  o.max_upload_bytes = 1 << 20;
+  RunningServer s(o);
+  // A chunked upload is refused before its body is read (it could not be held to the limit).
+  int fd = open_raw(s.port(), "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: multipart/form-data; "
+                              "boundary=x\r\nTransfer-Encoding: chunked\r\n\r\n");
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(raw_status(fd), 411);
+  close(fd);
+  // A POST without a body length (curl -X POST) is told what to send.
+  fd = open_raw(s.port(), "POST /api/jobs/0123456789abcdef/cloth HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(raw_status(fd), 411);
+  close(fd);
+  // With a length over the limit: 413 once the body is sent.
+  auto c = s.client();
+  expect_error(post_job(*c, {{"image", std::string(2 << 20, 'x'), "big.png", "image/png"}}), 413, "too large");
+}
+
+TEST(ServeApiProbes, StreamsAreBoundedAndTheRestStaysAnswered) {
+  const fs::path d = fresh_dir("streams");
+  gg::serve::ServeOptions o = options_in(d);
+  o.garmentgen = sleepy_program(d);
+  RunningServer s(o);
+  auto c = s.client();
+  const auto r = post_job(*c, {{"image", png_bytes(120), "p.png", "image/png"}});
+  ASSERT_TRUE(r);
+  const std::string id = json::parse(r->body)["id"];
+  ASSERT_EQ(wait_for_job(*c, id, [](const json& j) { return j["status"] == "running"; }, 10)["status"], "running");
+  // Open event streams that are never read, until the server says no.
+  const std::string get = "GET /api/jobs/" + id + "/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  std::vector<int> fds;
+  int refused = 0;
+  for (int k = 0; k < 40 && refused == 0; ++k) {
+    const int fd = open_raw(s.port(), get);
+    ASSERT_GE(fd, 0);
+    fds.push_back(fd);
+    if (raw_status(fd) == 429) refused = k + 1;
+  }
+  EXPECT_GT(refused, 8) << "a few pages' worth of streams are allowed";
+  EXPECT_LE(refused, 40) << "the streams are bounded";
+  // The page's ordinary requests still get answers at once.
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto list = c->Get("/api/jobs");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->status, 200);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  for (int fd : fds) close(fd);
+  // Closed streams are counted out (the pings notice within a second or two).
+  bool again = false;
+  for (int k = 0; k < 50 && !again; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const int fd = open_raw(s.port(), get);
+    again = raw_status(fd) == 200;
+    close(fd);
+  }
+  EXPECT_TRUE(again);
+}
+
+TEST(ServeApiProbes, GrabsAreCheckedExactly) {
+  const gg::TriMesh shirt = gg::builtin_template("tank-top");
+  const fs::path d = fresh_dir("grab");
+  gg::serve::ServeOptions o = options_in(d);
+  o.garmentgen = sleepy_program(d);
+  // A done job made by hand: its garment is what generate writes (out/garment.obj, .glb).
+  const std::string id = "00000000000000aa";
+  const fs::path job = o.workspace / "jobs" / id;
+  fs::create_directories(job / "out");
+  fs::create_directories(job / "input");
+  gg::write_mesh(shirt, job / "out" / "garment.obj");
+  std::ofstream(job / "out" / "garment.glb") << "glTF";
+  std::ofstream(job / "input" / "image.png") << png_bytes(64);
+  std::ofstream(job / "job.json") << json{{"status", "done"}, {"image_file", "input/image.png"}, {"created", 1.0}}.dump();
+  RunningServer s(o);
+  auto c = s.client();
+  auto r = c->Post("/api/jobs/" + id + "/cloth", "", "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json session = json::parse(r->body);
+  const std::string grab = "/api/cloth/" + session["session"].get<std::string>() + "/grab";
+  const int n = session["vertices"];
+  expect_error(c->Post(grab, R"({"vertex": 4294967299, "target": [0, 0, 0]})", "application/json"), 400, "2^32 + 3");
+  expect_error(c->Post(grab, R"({"vertex": -4294967296, "target": [0, 0, 0]})", "application/json"), 400, "-2^32");
+  expect_error(c->Post(grab, R"({"vertex": 18446744073709551615, "target": [0, 0, 0]})", "application/json"), 400, "2^64 - 1");
+  expect_error(c->Post(grab, R"({"vertex": 1, "target": [0, 0, 0], "pin": true})", "application/json"), 400, "unknown key");
+  expect_error(c->Post(grab, R"({"vertex": 1, "target": [1e400, 0, 0]})", "application/json"), 400, "not finite");
+  r = c->Post(grab, json{{"vertex", n - 1}, {"target", {0.0, 0.5, 0.1}}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["grabbed"], n - 1);
+}
+
+TEST(ServeApiProbes, ARestartStopsTheGenerateACrashedServerLeftRunning) {
+  const fs::path d = fresh_dir("crash");
+  gg::serve::ServeOptions o = options_in(d);
+  o.garmentgen = sleepy_program(d);
+  // What a server killed with SIGKILL leaves: job.json "running" with the child's pid, and the
+  // child (in its own process group) still running in the job's folder. And an unrelated process
+  // whose pid a second such job names: it must be left alone.
+  auto start = [](const std::vector<std::string>& argv) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);
+      std::vector<char*> args;
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      execvp(args[0], args.data());
+      _exit(127);
+    }
+    setpgid(pid, pid);
+    return pid;
+  };
+  const std::string a = "00000000000000a1", b = "00000000000000b2";
+  for (const std::string& id : {a, b}) fs::create_directories(o.workspace / "jobs" / id / "input");
+  const pid_t left = start({"sh", "-c", "sleep 60", (o.workspace / "jobs" / a / "input/image.png").string()});
+  const pid_t other = start({"sleep", "60"});
+  auto write_job = [&](const std::string& id, pid_t pid) {
+    std::ofstream(o.workspace / "jobs" / id / "input" / "image.png") << png_bytes(64);
+    std::ofstream(o.workspace / "jobs" / id / "job.json")
+        << json{{"status", "running"}, {"image_file", "input/image.png"}, {"created", 1.0}, {"pid", pid}}.dump();
+  };
+  write_job(a, left);
+  write_job(b, other);
+  ASSERT_TRUE(process_alive(left));
+  {
+    RunningServer s(o);
+    int status = 0;
+    EXPECT_EQ(waitpid(left, &status, 0), left);  // the leftover was killed
+    EXPECT_TRUE(WIFSIGNALED(status));
+    EXPECT_TRUE(process_alive(other)) << "a process that is not the job's is left alone";
+    auto c = s.client();
+    EXPECT_EQ(wait_for_job(*c, a, [](const json& j) { return j["status"] == "running"; }, 10)["status"], "running");
+  }
+  kill(other, SIGKILL);
+  waitpid(other, nullptr, 0);
 }

@@ -22,6 +22,36 @@ Eigen::Vector3d vertex_of(const std::string& frame, int v) {
   return {p[0], p[1], p[2]};
 }
 
+// The T-shirt over a "body": shoulders, an ellipsoid inside it (wider than the neck opening) just
+// under its top.
+struct ShirtOnBody {
+  gg::TriMesh shirt, body;
+  Eigen::RowVector3d centre, radii;
+};
+ShirtOnBody shirt_on_body() {
+  ShirtOnBody r;
+  r.shirt = gg::builtin_template("tshirt");
+  const Eigen::RowVector3d lo = r.shirt.V.colwise().minCoeff(), hi = r.shirt.V.colwise().maxCoeff();
+  r.radii = Eigen::RowVector3d(0.3, 0.1, 0.75 * 0.5 * (hi.z() - lo.z()));
+  r.body = gg::make_icosphere(1.0, 3);
+  r.centre = Eigen::RowVector3d(0.5 * (lo.x() + hi.x()), hi.y() - 0.12, 0.5 * (lo.z() + hi.z()));
+  for (Eigen::Index v = 0; v < r.body.V.rows(); ++v) r.body.V.row(v) = r.body.V.row(v).cwiseProduct(r.radii) + r.centre;
+  return r;
+}
+
+// Waits for frames until `count` more have been stepped; returns the last.
+std::pair<std::uint64_t, std::string> frames_on(ClothSession& s, std::uint64_t seen, int count) {
+  std::optional<std::pair<std::uint64_t, std::string>> f;
+  const std::uint64_t until = seen + std::uint64_t(count);
+  while (seen < until) {
+    f = s.wait_frame(seen, std::chrono::milliseconds(5000));
+    if (!f) break;
+    seen = f->first;
+  }
+  EXPECT_TRUE(f.has_value());
+  return f ? *f : std::make_pair(seen, std::string());
+}
+
 }  // namespace
 
 TEST(ServeCloth, FramesGrabAndRelease) {
@@ -75,16 +105,12 @@ TEST(ServeCloth, FramesGrabAndRelease) {
 }
 
 TEST(ServeCloth, WithABodyTheGarmentRestsOnItUnpinned) {
-  // The T-shirt over a "body": shoulders, an ellipsoid inside it (wider than the neck opening) just
-  // under its top. Nothing is pinned, so only the body holds it up; without the collider it would
-  // fall metres in the same time.
-  const gg::TriMesh shirt = gg::builtin_template("tshirt");
-  const Eigen::RowVector3d lo = shirt.V.colwise().minCoeff(), hi = shirt.V.colwise().maxCoeff();
-  const Eigen::RowVector3d radii(0.3, 0.1, 0.75 * 0.5 * (hi.z() - lo.z()));
-  gg::TriMesh body = gg::make_icosphere(1.0, 3);
-  const Eigen::RowVector3d centre(0.5 * (lo.x() + hi.x()), hi.y() - 0.12, 0.5 * (lo.z() + hi.z()));
-  for (Eigen::Index v = 0; v < body.V.rows(); ++v) body.V.row(v) = body.V.row(v).cwiseProduct(radii) + centre;
-  ClothSession s(shirt, body, ClothSessionOptions{});
+  // Nothing is pinned, so only the body holds the shirt up; without the collider it would fall
+  // metres in the same time.
+  const ShirtOnBody sb = shirt_on_body();
+  const gg::TriMesh& body = sb.body;
+  const Eigen::RowVector3d centre = sb.centre, radii = sb.radii;
+  ClothSession s(sb.shirt, body, ClothSessionOptions{});
   const auto d = s.description();
   EXPECT_TRUE(d["pinned"].empty());
   ASSERT_TRUE(d["body"].is_object());
@@ -121,4 +147,45 @@ TEST(ServeCloth, SessionsAreBounded) {
   EXPECT_FALSE(sessions.get(a));
   EXPECT_FALSE(sessions.remove(a));
   EXPECT_NO_THROW(sessions.create(shirt, gg::TriMesh{}, ClothSessionOptions{}));
+}
+
+TEST(ServeCloth, OnTheBodyADragMovesTheClothWhichSettlesAfterRelease) {
+  const ShirtOnBody sb = shirt_on_body();
+  ClothSession s(sb.shirt, sb.body, ClothSessionOptions{});
+  const int n = s.num_vertices();
+  // Resting on the body: fewer than 2% of the vertices move (within 6 simulated seconds).
+  auto settled = [&](std::pair<std::uint64_t, std::string>& f, int max_frames) {
+    for (int k = 0; k < max_frames; k += 10) {
+      f = frames_on(s, f.first, 10);
+      if (s.stats()["moving_vertices"].get<int>() < n / 50) return true;
+    }
+    return false;
+  };
+  std::pair<std::uint64_t, std::string> f{0, {}};
+  ASSERT_TRUE(settled(f, 360)) << s.stats().dump();
+  // A vertex low on the front, pinched and pulled 5 cm away from the body (on a smooth ellipsoid
+  // a long sideways pull slides the whole shirt off it).
+  int v = 0;
+  double best = 1e9;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = vertex_of(f.second, i);
+    const double score = std::abs(p.y() - (sb.centre.y() - 0.3)) + std::abs(p.x()) - 2 * p.z();
+    if (score < best) best = score, v = i;
+  }
+  std::vector<Eigen::Vector3d> before(n);
+  for (int i = 0; i < n; ++i) before[i] = vertex_of(f.second, i);
+  const Eigen::Vector3d target = before[v] + Eigen::Vector3d(0.0, 0.0, 0.05);
+  s.grab(v, target);
+  f = frames_on(s, f.first, 40);
+  EXPECT_LT((vertex_of(f.second, v) - target).norm(), 0.01) << "the grabbed vertex follows the target";
+  int moved = 0;
+  for (int i = 0; i < n; ++i)
+    if (i != v && (vertex_of(f.second, i) - before[i]).norm() > 0.01) ++moved;
+  EXPECT_GT(moved, 20) << "the cloth around it comes along";
+  EXPECT_LT(moved, n / 2) << "not the whole garment";
+  s.release();
+  EXPECT_TRUE(settled(f, 480)) << "settles after release: " << s.stats().dump();
+  EXPECT_GT((vertex_of(f.second, v) - target).norm(), 0.02) << "released, it went back towards the body";
+  EXPECT_GT(vertex_of(f.second, 0).y(), -1.0) << "still on the body";
+  s.stop();
 }

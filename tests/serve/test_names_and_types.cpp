@@ -80,13 +80,17 @@ TEST(ServeNames, LoopbackHosts) {
 
 TEST(ServeOptionsJson, MapsToGenerateArguments) {
   const auto args = generate_arguments(nlohmann::json::parse(
-      R"({"iterations": 30, "seed": 7, "texture_size": 128, "weights": {"cd": 2.5}, "sketch": true})"));
+      R"({"iterations": 30, "seed": 7, "texture_size": 128, "weights": {"cd": 2.5}, "sketch": true, "body": "none"})"));
   const std::vector<std::string> want = {"--iterations", "30", "--seed", "7", "--sketch",
                                          "--texture-size", "128", "--weight", "cd=2.5"};
   EXPECT_EQ(args, want);  // nlohmann orders keys alphabetically
-  EXPECT_TRUE(generate_arguments(nlohmann::json::object()).empty());
-  EXPECT_EQ(generate_arguments(nlohmann::json::parse(R"({"body": "default"})")),
-            (std::vector<std::string>{"--body", "default"}));
+  // The body is the default: the job drapes the garment on the built-in body, briefly.
+  const std::vector<std::string> body = {"--body", "default", "--drape-frames", std::to_string(gg::serve::kStudioDrapeFrames)};
+  EXPECT_EQ(generate_arguments(nlohmann::json::object()), body);
+  EXPECT_EQ(generate_arguments(nlohmann::json::parse(R"({"body": "default"})")), body);
+  auto with_seed = body;
+  with_seed.insert(with_seed.end(), {"--seed", "3"});
+  EXPECT_EQ(generate_arguments(nlohmann::json::parse(R"({"seed": 3})")), with_seed);
   EXPECT_TRUE(generate_arguments(nlohmann::json::parse(R"({"body": "none"})")).empty());
 }
 

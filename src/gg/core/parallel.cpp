@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <memory>
@@ -27,10 +28,15 @@ int num_threads() {
   return g_threads > 0 ? g_threads : static_cast<int>(tbb::info::default_concurrency());
 }
 
+void run_with_threads(int n, const std::function<void()>& fn) {
+  tbb::task_arena arena(std::max(n, 1), 1);
+  arena.execute(fn);
+}
+
 void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
                   std::size_t grain) {
   if (n == 0) return;
-  if (n <= grain || num_threads() == 1) {
+  if (n <= grain || num_threads() == 1 || tbb::this_task_arena::max_concurrency() == 1) {
     body(0, n);
     return;
   }
@@ -44,7 +50,7 @@ void parallel_chunks(std::size_t n, std::size_t chunk,
                      const std::function<void(std::size_t, std::size_t, std::size_t)>& body) {
   const std::size_t nc = num_chunks(n, chunk);
   auto run = [&](std::size_t c) { body(c, c * chunk, std::min(n, (c + 1) * chunk)); };
-  if (nc <= 1 || num_threads() == 1) {
+  if (nc <= 1 || num_threads() == 1 || tbb::this_task_arena::max_concurrency() == 1) {
     for (std::size_t c = 0; c < nc; ++c) run(c);
     return;
   }

@@ -12,6 +12,11 @@ namespace gg {
 void set_num_threads(int n);
 int num_threads();
 
+// Runs fn with the parallel calls it makes (from this thread) limited to n threads, this one
+// included (a task arena of its own). n = 1 runs them inline: for small, latency-bound loops
+// (an interactive simulation step) that would otherwise wait on busy worker threads.
+void run_with_threads(int n, const std::function<void()>& fn);
+
 // Calls body(begin, end) on disjoint sub-ranges of [0, n) in parallel.
 void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
                   std::size_t grain = 1024);

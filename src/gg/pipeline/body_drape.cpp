@@ -13,11 +13,25 @@
 namespace gg {
 namespace fs = std::filesystem;
 
-nlohmann::json fit_and_drape(const TriMesh& garment, const fs::path& dir, const DrapeOptions& o) {
+nlohmann::json fit_and_drape(const TriMesh& flat_garment, const fs::path& dir, const DrapeOptions& o) {
+  // The depth it is worn with (the unit rule is the fit's: inferred from the size).
+  TriMesh garment = flat_garment;
+  const Eigen::RowVector3d lo = garment.V.colwise().minCoeff(), hi = garment.V.colwise().maxCoeff();
+  const double unit_m = metres_per_unit(infer_unit_from_extent((hi - lo).maxCoeff()));
+  const double depth_m = (hi.z() - lo.z()) * unit_m;
+  double worn_m = depth_m;
+  if (o.wearable_depth_m > 0 && depth_m > 0 && depth_m < o.wearable_depth_m) {
+    const double zc = 0.5 * (lo.z() + hi.z()), s = o.wearable_depth_m / depth_m;
+    garment.V.col(2) = (garment.V.col(2).array() - zc) * s + zc;
+    garment.N.resize(0, 3);  // no longer the surface's normals
+    garment.FN.resize(0, 3);
+    worn_m = o.wearable_depth_m;
+  }
   body::FitJobOptions fo;
   fo.body = o.body;
   TriMesh body;
   nlohmann::json report;
+  report["depth"] = {{"garment_m", depth_m}, {"worn_m", worn_m}};
   report["fit"] = body::fit_garment(garment, "garment.obj", fo, body);
   const double mpu = report["fit"]["units"]["metres_per_unit"].get<double>();
 

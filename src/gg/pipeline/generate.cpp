@@ -497,6 +497,7 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
     const auto t_body = StageClock::now();
     DrapeOptions d;
     d.body = o.body;
+    d.frames = o.drape_frames;
     report["body"] = fit_and_drape(garment, dir, d);
     body_seconds = seconds_since(t_body);
     written.insert(written.end(), {"draped.obj", "body.obj"});
@@ -560,6 +561,9 @@ void check_options(const GenerateOptions& o) {
   positive(o.caption_timeout_s, "--caption-timeout");
   positive(o.enhance_timeout_s, "--enhance-timeout");
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
+  if (o.drape_frames < 1 || o.drape_frames > 2400) {
+    throw UsageError(fmt::format("--drape-frames: must be 1..2400, got {}", o.drape_frames));
+  }
   if (o.repack_padding < 0 || o.repack_padding > 256) {
     throw UsageError(fmt::format("--repack-padding: must be 0..256 texels, got {}", o.repack_padding));
   }

@@ -78,6 +78,7 @@ struct GenerateOptions {
   DeformConfig deform = default_generate_config();
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
+  int drape_frames = 120;  // with `body`: frames of the drape (24 per second)
   // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale
   // unless the result's height or width is given (metres, > 0).
   std::string template_units;

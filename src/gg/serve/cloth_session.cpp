@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "gg/core/parallel.h"
 #include "gg/mesh/weld.h"
 
 namespace gg::serve {
@@ -26,6 +27,8 @@ void put(std::string& out, T v) {
 sim::ClothParams interactive_cloth_params(const ClothSessionOptions& options) {
   sim::ClothParams p;
   p.substeps = options.substeps;
+  p.stretch_iterations = options.stretch_iterations;
+  p.limit_iterations = options.limit_iterations;
   p.self_collision = options.self_collision;
   return p;
 }
@@ -76,7 +79,7 @@ ClothSession::ClothSession(const TriMesh& garment, const TriMesh& body, const Cl
   } else {
     description_["body"] = nullptr;
   }
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this] { run_with_threads(options_.threads, [this] { loop(); }); });
 }
 
 ClothSession::~ClothSession() { stop(); }

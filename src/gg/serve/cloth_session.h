@@ -28,6 +28,13 @@ namespace gg::serve {
 struct ClothSessionOptions {
   double frame_dt = 1.0 / 60.0;  // simulated seconds per frame, stepped in real time
   int substeps = 4;              // solver substeps per frame (interactive: fewer than a drape)
+  // XPBD stretch passes and (strain limit, body) rounds per substep: fewer than a drape (8 and 5),
+  // which the live view does not need; a frame costs about 2/3 of the CPU time.
+  int stretch_iterations = 4;
+  int limit_iterations = 2;
+  // Threads the solver uses: one steps a ~3K-vertex garment fastest on a busy machine (its many
+  // small parallel loops would wait on worker threads other programs keep busy).
+  int threads = 1;
   bool self_collision = false;   // off for interactivity
   double pin_top_fraction = 0.03;  // without a body: pin vertices this close (of the height) to the top
   double idle_timeout_s = 30.0;    // the simulation stops after this long without a request

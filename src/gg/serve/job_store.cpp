@@ -1,5 +1,7 @@
 #include "gg/serve/job_store.h"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -63,6 +65,24 @@ std::string error_from_log(const fs::path& log, const fs::path& job_dir) {
   return last;
 }
 
+// A process group a crashed server left running for this job: its leader's command line names
+// the job's folder, jobs/<id>/ (so a reused pid is left alone). Stopped with SIGKILL; waits up to 2 s.
+void stop_leftover(long long pid, const fs::path& job_dir) {
+  if (pid <= 1) return;
+  std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (cmdline.find("jobs/" + job_dir.filename().string() + "/") == std::string::npos) return;
+  warn("serve: stopping process group {} that an earlier server left running for {}", pid, job_dir.string());
+  kill(-static_cast<pid_t>(pid), SIGKILL);
+  for (int i = 0; i < 100 && kill(static_cast<pid_t>(pid), 0) == 0; ++i) {
+    std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
+    std::string p, comm, state;
+    st >> p >> comm >> state;
+    if (!st || state == "Z") break;  // gone, or a zombie of another parent
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 json output_files(const fs::path& out) {
   json files = json::array();
   std::error_code ec;
@@ -82,7 +102,11 @@ std::vector<std::string> generate_arguments(const json& options) {
   if (!options.is_object()) throw InvalidInputError("options: must be a JSON object");
   static const std::vector<std::string> kKeys = {"iterations", "seed", "texture_size", "weights",
                                                  "sketch", "guide_thickness", "prompt", "body"};
+  // The garment draped on the built-in body unless "body": "none": what "touch the cloth" starts
+  // from. The studio's drape is shorter than generate's (the live session goes on settling it).
+  const std::vector<std::string> body_args = {"--body", "default", "--drape-frames", std::to_string(kStudioDrapeFrames)};
   std::vector<std::string> args;
+  if (!options.contains("body")) args = body_args;
   for (const auto& [key, v] : options.items()) {
     if (key == "iterations") {
       args.insert(args.end(), {"--iterations", std::to_string(integer_in(v, key, 1, 20000))});
@@ -113,7 +137,7 @@ std::vector<std::string> generate_arguments(const json& options) {
       if (!v.is_string() || (v.get<std::string>() != "default" && v.get<std::string>() != "none")) {
         throw InvalidInputError("options: 'body' must be \"default\" (fit the built-in body and drape on it) or \"none\"");
       }
-      if (v.get<std::string>() == "default") args.insert(args.end(), {"--body", "default"});
+      if (v.get<std::string>() == "default") args.insert(args.end(), body_args.begin(), body_args.end());
     } else if (key == "prompt") {
       if (!v.is_string() || v.get<std::string>().size() > 500) {
         throw InvalidInputError("options: 'prompt' must be a string of at most 500 characters");
@@ -174,6 +198,7 @@ void JobStore::persist(const Job& j) const {
   o.erase("files");
   o["image_file"] = j.image_file;
   o["template_file"] = j.template_file;
+  if (j.status == "running" && j.pid > 0) o["pid"] = j.pid;
   write_text_file(job_dir(j.id) / "job.json", o.dump(2) + "\n");
 }
 
@@ -201,6 +226,7 @@ void JobStore::load_existing() {
       j.iterations = o.value("iterations", 0);
       j.iteration = o.value("iteration", -1);
       if (j.status == "done") j.terms = o.value("terms", json::object());
+      if (j.status == "running") stop_leftover(o.value("pid", 0LL), entry.path());
       if (j.status == "running" || j.status == "queued") {
         j.status = "queued";  // interrupted: run again from the start
         j.stage.clear();
@@ -361,6 +387,10 @@ void JobStore::run(const std::string& id) {
   std::string start_error;
   try {
     child.emplace(argv, dir / "log.txt");
+    std::lock_guard lock(mutex_);
+    Job& j = jobs_.at(id);
+    j.pid = child->pid();
+    persist(j);
   } catch (const std::exception& e) {
     start_error = e.what();
   }
@@ -420,6 +450,7 @@ void JobStore::run(const std::string& id) {
   {
     std::lock_guard lock(mutex_);
     Job& j = jobs_.at(id);
+    j.pid = 0;
     // A DELETE that arrived after the child ended still waits for the job to go.
     if (cancelled || j.cancelled) {
       jobs_.erase(id);

@@ -46,8 +46,13 @@ struct JobInput {
   nlohmann::json options = nlohmann::json::object();
 };
 
+// Frames (24 per second) of the drape on the built-in body a studio job runs.
+inline constexpr int kStudioDrapeFrames = 24;
+
 // `generate` arguments for the studio's options JSON (iterations, seed, texture_size, weights,
-// sketch, guide_thickness, prompt, body: "default" = generate --body default, "none"). Throws InvalidInputError naming the first bad key or value.
+// sketch, guide_thickness, prompt, body: "default" (also when absent) = generate --body default
+// --drape-frames kStudioDrapeFrames, "none" = no body). Throws InvalidInputError naming the first
+// bad key or value.
 std::vector<std::string> generate_arguments(const nlohmann::json& options);
 
 class JobStore {
@@ -100,6 +105,9 @@ class JobStore {
     nlohmann::json options;
     std::uint64_t version = 1;
     bool cancelled = false;
+    // While running: the child's pid (= its process group), persisted so that a server started
+    // after a crash (kill -9) stops a generate the old one left running in the job's folder.
+    long long pid = 0;
   };
 
   nlohmann::json to_json(const Job& j) const;

@@ -2,6 +2,8 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -43,17 +45,21 @@ namespace {
 // does not need.
 constexpr const char* kJson = "application/json; charset=utf-8";
 
+// JSON text of j; bytes that are not UTF-8 (a file name in a request, percent-decoded) become
+// U+FFFD instead of an exception.
+std::string dump_line(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace) + "\n"; }
+
 // One line of JSON: {"error": "..."} (newlines in messages become spaces).
 void send_error(httplib::Response& res, int status, std::string message) {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
   res.status = status;
-  res.set_content(json{{"error", message}}.dump() + "\n", kJson);
+  res.set_content(dump_line(json{{"error", message}}), kJson);
 }
 
 void send_json(httplib::Response& res, const json& j, int status = 200) {
   res.status = status;
-  res.set_content(j.dump() + "\n", kJson);
+  res.set_content(dump_line(j), kJson);
 }
 
 std::string mime_type(const fs::path& p) {
@@ -95,6 +101,20 @@ struct StudioServer::Impl {
   JobStore jobs;
   ClothSessions cloth;
   std::atomic<bool> stopping{false};
+  // Each open stream (events, cloth frames) holds one of the server's threads: at most
+  // kMaxStreams at once, so that the others stay free for the page's requests.
+  static constexpr int kMaxStreams = 24;
+  std::atomic<int> streams{0};
+  // Counts a stream in; false (and a 429 answer) when kMaxStreams are open.
+  bool open_stream(httplib::Response& res) {
+    if (streams.fetch_add(1) >= kMaxStreams) {
+      streams.fetch_sub(1);
+      res.set_header("Retry-After", "5");
+      send_error(res, 429, fmt::format("{} streams are open (events or cloth frames); close a page first", kMaxStreams));
+      return false;
+    }
+    return true;
+  }
 
   std::mutex templates_mutex;
   json templates;                            // the library listing, built on first use
@@ -206,6 +226,19 @@ void StudioServer::Impl::setup() {
     if (loopback && !host.empty() && !is_loopback_host(host_of(host))) {
       send_error(res, 403, fmt::format("host '{}' is not allowed (the studio answers loopback names only)", host.substr(0, 80)));
       return httplib::Server::HandlerResponse::Handled;
+    }
+    // Request bodies come with a Content-Length: a chunked upload could not be held to the size
+    // limit before it is read (and is answered 400 by the HTTP library), a POST without either
+    // is answered "malformed" by it.
+    if (req.method == "POST" || req.method == "PUT" || req.method == "PATCH") {
+      if (req.has_header("Transfer-Encoding")) {
+        send_error(res, 411, "request bodies must be sent with a Content-Length, not chunked");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      if (!req.has_header("Content-Length")) {
+        send_error(res, 411, fmt::format("{} needs a Content-Length header (an empty body is fine: curl -d '')", req.method));
+        return httplib::Server::HandlerResponse::Handled;
+      }
     }
     if (req.method != "GET" && req.method != "HEAD" && req.has_header("Origin")) {
       const std::string origin = req.get_header_value("Origin");
@@ -358,6 +391,7 @@ void StudioServer::Impl::job_events(const httplib::Request& req, httplib::Respon
     send_error(res, 404, fmt::format("no job {}", id));
     return;
   }
+  if (!open_stream(res)) return;
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
   std::uint64_t version = 0;
@@ -381,7 +415,7 @@ void StudioServer::Impl::job_events(const httplib::Request& req, httplib::Respon
     const std::string status = change->first["status"].get<std::string>();
     if (status == "done" || status == "failed") sink.done();
     return true;
-  });
+  }, [this](bool) { streams.fetch_sub(1); });
 }
 
 void StudioServer::Impl::job_file(const httplib::Request& req, httplib::Response& res) {
@@ -438,6 +472,7 @@ void StudioServer::Impl::cloth_frames(const httplib::Request& req, httplib::Resp
   auto session = session_of(req, res);
   if (!session) return;
   const std::string sid = req.matches[1].str();
+  if (!open_stream(res)) return;
   res.set_header("Cache-Control", "no-cache");
   std::uint64_t seen = 0;
   res.set_chunked_content_provider("application/octet-stream",
@@ -453,27 +488,35 @@ void StudioServer::Impl::cloth_frames(const httplib::Request& req, httplib::Resp
     }
     seen = frame->first;
     return sink.write(frame->second.data(), frame->second.size());
-  });
+  }, [this](bool) { streams.fetch_sub(1); });
 }
 
 void StudioServer::Impl::cloth_grab(const httplib::Request& req, httplib::Response& res) {
   auto session = session_of(req, res);
   if (!session) return;
   const json j = json::parse(req.body, nullptr, false);
-  if (!j.is_object() || !j.contains("vertex") || !j["vertex"].is_number_integer() || !j.contains("target") ||
-      !j["target"].is_array() || j["target"].size() != 3 ||
+  if (!j.is_object() || j.size() != 2 || !j.contains("vertex") || !j["vertex"].is_number_integer() ||
+      !j.contains("target") || !j["target"].is_array() || j["target"].size() != 3 ||
       !std::all_of(j["target"].begin(), j["target"].end(), [](const json& x) { return x.is_number(); })) {
-    send_error(res, 400, R"(grab expects {"vertex": integer, "target": [x, y, z]})");
+    send_error(res, 400, R"(grab expects {"vertex": integer, "target": [x, y, z]} and nothing else)");
+    return;
+  }
+  // As a 64-bit number first: 2^32 + 3 must not become vertex 3.
+  const auto vertex = j["vertex"].is_number_unsigned() ? static_cast<long long>(std::min<std::uint64_t>(
+                                                             j["vertex"].get<std::uint64_t>(), 1ULL << 62))
+                                                       : j["vertex"].get<long long>();
+  if (vertex < 0 || vertex >= session->num_vertices()) {
+    send_error(res, 400, fmt::format("vertex {} does not exist (the garment has {})", vertex, session->num_vertices()));
     return;
   }
   try {
-    session->grab(j["vertex"].get<int>(), {j["target"][0].get<double>(), j["target"][1].get<double>(),
-                                           j["target"][2].get<double>()});
+    session->grab(static_cast<int>(vertex), {j["target"][0].get<double>(), j["target"][1].get<double>(),
+                                             j["target"][2].get<double>()});
   } catch (const InvalidInputError& e) {
     send_error(res, 400, e.what());
     return;
   }
-  send_json(res, {{"grabbed", j["vertex"]}});
+  send_json(res, {{"grabbed", vertex}});
 }
 
 StudioServer::StudioServer(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
