@@ -11,6 +11,11 @@ option(GG_WERROR "Treat warnings as errors" OFF)
 option(GG_BUILD_TESTS "Build the unit tests" ON)
 option(GG_BUILD_BENCH "Build the benchmarks" ON)
 option(GG_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# In-process TorchScript models (src/gg/models: the embedding loss, evaluate's CLIP/LPIPS).
+# AUTO: built when LibTorch is found (Debian's libtorch-dev ships TorchConfig.cmake; a CUDA
+# LibTorch is found through Torch_DIR or CMAKE_PREFIX_PATH, docs/MODELS.md); ON: required; OFF: never.
+set(GG_WITH_TORCH AUTO CACHE STRING "Build the LibTorch model module: AUTO, ON or OFF")
+set_property(CACHE GG_WITH_TORCH PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -99,11 +104,16 @@ gg_module(templates DEPS gg_mesh)
 target_link_libraries(gg_templates PRIVATE CGAL::CGAL)
 gg_module(serve DEPS gg_pipeline gg_sim PkgConfig::HTTPLIB)
 gg_module(batch DEPS gg_io gg_libcsv)
+include(cmake/torch.cmake)  # gg_models when LibTorch is there (GG_HAVE_TORCH)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/garmentgen/*.cpp)
 add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(garmentgen PRIVATE gg_templates gg_body gg_serve gg_sim gg_batch gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
+if(GG_HAVE_TORCH)
+  target_link_libraries(garmentgen PRIVATE gg_models)
+  target_compile_definitions(garmentgen PRIVATE GG_HAVE_TORCH=1)
+endif()
 
 include(web/studio/studio.cmake)
 

@@ -8,7 +8,7 @@ DEB_PACKAGES := cmake g++ make pkg-config libeigen3-dev libsuitesparse-dev libna
   libtbb-dev libopencv-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libspdlog-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libjpeg62-turbo-dev \
   clang libclang-rt-14-dev libcpp-httplib-dev chromium libcsv-dev slurm-wlm munge libcgal-dev libzip-dev \
-  zlib1g-dev blender python3-numpy
+  zlib1g-dev blender python3-numpy libtorch-dev
 # Node.js is only needed for the glTF validator; Debian's nodejs/npm are installed only when no
 # node/npm is on the PATH already.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)

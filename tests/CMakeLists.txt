@@ -42,7 +42,18 @@ if(cli_srcs)
   target_compile_definitions(gg_test_cli PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>"
     GG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GG_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
   add_dependencies(gg_test_cli garmentgen)
+  if(GG_HAVE_TORCH)
+    target_compile_definitions(gg_test_cli PRIVATE GG_HAVE_TORCH=1)
+  endif()
   gtest_discover_tests(gg_test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+endif()
+# The LibTorch models (label models), only with LibTorch: tiny TorchScript models are built by
+# tests/models/tiny_models.cpp, the one test file that includes torch.
+if(GG_HAVE_TORCH)
+  gg_test_module(models gg_pipeline)
+  target_link_libraries(gg_test_models PRIVATE torch)
+  target_compile_definitions(gg_test_models PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
+  add_dependencies(gg_test_models garmentgen)
 endif()
 gg_test_module(serve)
 if(TARGET gg_test_serve)

@@ -36,13 +36,14 @@ void register_deform(CLI::App& app) {
   a->deform.add_to(cmd);
   cmd->callback([a] {
     const DeformConfig config = a->deform.resolve(DeformConfig{});
+    const TermFactory extra_terms = a->deform.extra_terms();  // a bad model fails before any output
     StagingDir stage(a->out);  // before any work: a foreign --out or a concurrent run is refused
     const TriMesh templ = load_template(a->templ);
     const TriMesh guide = read_mesh(a->guide);
     check_has_shape(templ, a->templ);
     check_has_shape(guide, a->guide);
     const DeformResult r = with_source(a->templ, [&] {
-      DeformResult d = deform_to_guide(templ, guide, config);
+      DeformResult d = deform_to_guide(templ, guide, config, {}, {}, extra_terms);
       require_numerical_success(d);
       return d;
     });

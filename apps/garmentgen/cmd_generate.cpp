@@ -191,6 +191,7 @@ void register_generate(CLI::App& app) {
     o.out = a->out;
     o.formats = parse_mesh_formats(a->formats);
     o.deform = a->deform.resolve(GenerateOptions::default_generate_config());
+    o.extra_terms = a->deform.extra_terms();  // a bad model fails before any output
     std::shared_ptr<ProgressWriter> progress;
     if (!a->progress_json.empty() || !a->preview.empty()) {
       progress = std::make_shared<ProgressWriter>(a->progress_json, a->preview);

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "commands.h"
+#include "model_options.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/core/parallel.h"
@@ -15,7 +16,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "garmentgen: turn a garment template mesh and one image into a simulation-ready, textured 3D "
       "garment.\nExit codes: 0 ok, 2 usage error, 3 bad input, 4 internal error."};
-  app.set_version_flag("--version", std::string("garmentgen ") + GG_VERSION);
+  app.set_version_flag("--version", [] {
+    return std::string("garmentgen ") + GG_VERSION + " (" + gg::cli::models_description() + ")";
+  });
   app.require_subcommand(1);
   app.fallthrough();  // global options such as --quiet may follow the subcommand
   bool quiet = false;

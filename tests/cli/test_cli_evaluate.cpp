@@ -127,7 +127,11 @@ TEST(CliEvaluate, RefusalsAreOneLineAndWriteNothing) {
   fs::create_directories(d / "empty");
   const std::string t = (d / "t.obj").string();
   const std::pair<std::string, int> cases[] = {
-      {"--result " + t + " --clip-model m.pt", 2},
+#if GG_HAVE_TORCH
+      {"--result " + t + " --clip-model m.pt", 3},  // a missing model file: bad input
+#else
+      {"--result " + t + " --clip-model m.pt", 2},  // built without LibTorch: refused
+#endif
       {"--result " + t + " --image x.png", 2},
       {"--result " + (d / "missing.obj").string(), 3},
       {"--result " + (d / "empty").string(), 3},

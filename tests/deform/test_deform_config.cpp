@@ -44,7 +44,7 @@ TEST(DeformConfig, ValuesThatDoNotFitTheirTypeAreRefused) {
            {R"({"iterations": 40, "iterations": 50})", "key 'iterations' appears twice"},
            {R"({"weights": {"cd": 1, "cd": 2}})", "key 'cd' appears twice"},
            {R"({"weights": {"bogus": 1}})", "unknown loss weight 'bogus'"},
-           {R"({"weights": {"embed": 4}})", "weight 'embed' needs an image-encoder model"},
+           {R"({"embed_every": 0})", "embed_every must be >= 1"},
            {R"({"rollback_lr_factor": 2})", "rollback_lr_factor"},
        }) {
     const std::string m = load_error(json);
@@ -82,9 +82,7 @@ TEST(DeformConfig, EveryKeyRoundTripsThroughJson) {
       // Stay inside every documented range (factors in (0, 1), rates and weights positive).
       value = value.get<double>() * 0.75;
     } else if (value.is_object()) {
-      // 'embed' stays 0: a non-zero weight needs an image encoder (refused below).
-      for (auto& [name, w] : value.items())
-        if (name != "embed") w = w.get<double>() + 0.5;
+      for (auto& [name, w] : value.items()) w = w.get<double>() + 0.5;
     } else {
       ADD_FAILURE() << "key '" << key << "' has a type this test does not change: " << value.dump();
     }

@@ -2,6 +2,8 @@
 // gets closer to the target.
 #include <gtest/gtest.h>
 
+#include "gg/core/errors.h"
+
 #include <limits>
 #include <memory>
 
@@ -212,9 +214,12 @@ TEST(DeformRobustness, NanGradientRollsBackToTheBestIterateWithASmallerStep) {
   c.iterations = 30;
   c.weights["2d"] = 0.0;
   c.weights["embed"] = 1.0;
-  std::vector<std::unique_ptr<gg::LossTerm>> extra;
-  extra.push_back(std::make_unique<NanGradientTerm>(10, 2));
-  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, {}, std::move(extra));
+  const auto extra = [](const gg::TermContext&) {
+    std::vector<std::unique_ptr<gg::LossTerm>> terms;
+    terms.push_back(std::make_unique<NanGradientTerm>(10, 2));
+    return terms;
+  };
+  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, {}, extra);
   EXPECT_EQ(r.rollbacks, 2);
   EXPECT_EQ(r.iterations_run, 30);
   EXPECT_NE(r.stop_reason.find("completed"), std::string::npos) << r.stop_reason;
@@ -227,11 +232,65 @@ TEST(DeformRobustness, NanGradientRollsBackToTheBestIterateWithASmallerStep) {
   // A gradient that stays NaN uses up the rollbacks and stops with a reason.
   gg::DeformConfig c2 = c;
   c2.max_rollbacks = 3;
-  std::vector<std::unique_ptr<gg::LossTerm>> always;
-  always.push_back(std::make_unique<NanGradientTerm>(0, 1000));
-  const gg::DeformResult r2 = gg::deform_to_guide(tube, barrel_target(), c2, {}, {}, std::move(always));
+  const auto always = [](const gg::TermContext&) {
+    std::vector<std::unique_ptr<gg::LossTerm>> terms;
+    terms.push_back(std::make_unique<NanGradientTerm>(0, 1000));
+    return terms;
+  };
+  const gg::DeformResult r2 = gg::deform_to_guide(tube, barrel_target(), c2, {}, {}, always);
   EXPECT_EQ(r2.rollbacks, 3);
   EXPECT_NE(r2.stop_reason.find("non-finite"), std::string::npos) << r2.stop_reason;
   EXPECT_TRUE(r2.history.empty());
   ASSERT_TRUE(r2.V.allFinite());
+}
+
+// A positive 'embed' weight needs a term that reads it (the image-embedding loss of gg/models):
+// without one the run is refused instead of ignoring the weight.
+TEST(DeformRobustness, EmbedWeightWithoutAnEmbeddingTermIsRefused) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 12, 4);
+  gg::DeformConfig c = small_config();
+  c.iterations = 2;
+  c.weights["embed"] = 4.0;
+  try {
+    gg::deform_to_guide(tube, barrel_target(), c);
+    FAIL() << "expected InvalidInputError";
+  } catch (const gg::InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no image-encoder model"), std::string::npos) << e.what();
+  }
+}
+
+// embed_every N: the term named 'embed' is evaluated (and logged) only at multiples of N.
+TEST(DeformRobustness, EmbedEveryEvaluatesTheTermOnlyEveryNIterations) {
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh tube = gg::make_tube(0.3, 1.0, 12, 4);
+  gg::DeformConfig c = small_config();
+  c.iterations = 10;
+  c.weights["2d"] = 0.0;
+  c.weights["embed"] = 1.0;
+  c.embed_every = 3;
+  auto calls = std::make_shared<std::vector<int>>();
+  class Counting : public gg::LossTerm {
+   public:
+    explicit Counting(std::shared_ptr<std::vector<int>> calls)
+        : LossTerm("embed", gg::LossDomain::kPositions), calls_(std::move(calls)) {}
+    double value_and_gradient(const gg::LossState& s, gg::MatX3d* grad, gg::LossLog& log) override {
+      calls_->push_back(s.iteration);
+      if (grad) grad->setZero(s.V.rows(), 3);
+      log["embed"] = 0.5;
+      return 0.5 * s.weight("embed");
+    }
+
+   private:
+    std::shared_ptr<std::vector<int>> calls_;
+  };
+  const gg::DeformResult r = gg::deform_to_guide(tube, barrel_target(), c, {}, {}, [&](const gg::TermContext&) {
+    std::vector<std::unique_ptr<gg::LossTerm>> terms;
+    terms.push_back(std::make_unique<Counting>(calls));
+    return terms;
+  });
+  EXPECT_EQ(*calls, (std::vector<int>{0, 3, 6, 9}));
+  ASSERT_EQ(r.history.size(), 10u);
+  for (const gg::IterationLog& log : r.history)
+    EXPECT_EQ(log.terms.count("embed"), log.iteration % 3 == 0 ? 1u : 0u) << log.iteration;
 }

@@ -116,6 +116,10 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
   for (const char* name : {"cd", "cdrev"}) {
     weights.set_schedule(name, [cfg](int it) { return chamfer_schedule(cfg, it); });
   }
+  if (cfg.embed_every > 1) {
+    const int every = cfg.embed_every;
+    weights.set_schedule("embed", [every](int it) { return it % every == 0 ? 1.0 : 0.0; });
+  }
   DeformObjective objective(deformer, std::move(weights));
   const MatX3d& V0 = deformer.template_vertices();
   const MatX3i& F = deformer.faces();
@@ -166,7 +170,7 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
 
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
                              const ImageFit& image, const IterationCallback& on_iteration,
-                             std::vector<std::unique_ptr<LossTerm>> extra_terms) {
+                             const TermFactory& extra_terms) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;
@@ -231,7 +235,20 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   }
   DeformObjective objective =
       make_deform_objective(deformer, G, guide.F, cfg, loops, use_sil ? &sil : nullptr);
-  for (auto& term : extra_terms) objective.add(std::move(term));
+  if (extra_terms) {
+    const auto t0 = Clock::now();
+    for (auto& term : extra_terms(TermContext{V0, F, G, guide.F, cfg})) objective.add(std::move(term));
+    objective.add_seconds("extra_terms_setup", seconds_since(t0));
+  }
+  if (cfg.weight("embed") > 0.0) {
+    bool read = false;
+    for (const auto& term : objective.terms())
+      for (const std::string& w : term->weight_names()) read = read || w == "embed";
+    if (!read)
+      throw InvalidInputError(fmt::format(
+          "weight 'embed' is {} but no image-encoder model was given (--embed-model FILE.pt); leave it at 0",
+          cfg.weight("embed")));
+  }
   Rng rng(cfg.seed);
 
   // Convergence stop: phase 0 at full Chamfer weight, phase 1 the decay, phase 2 at the final

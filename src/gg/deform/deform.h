@@ -78,18 +78,33 @@ struct ImageFit {
 using IterationCallback =
     std::function<void(const IterationLog& log, const MatX3d& V, const MatX3i& F)>;
 
+// What caller-supplied terms are built from: the working template (welded, in the shared frame:
+// V0 #V by 3, F #F by 3), the guide in the same frame (G, GF) and the run's config. The references
+// are valid only during the call.
+struct TermContext {
+  const MatX3d& V0;
+  const MatX3i& F;
+  const MatX3d& G;
+  const MatX3i& GF;
+  const DeformConfig& config;
+};
+// Builds further LossTerms for one run (e.g. the image-embedding loss of gg/models, built on a
+// model the deform module does not know).
+using TermFactory = std::function<std::vector<std::unique_ptr<LossTerm>>(const TermContext&)>;
+
 // Deforms `templ` toward `guide` (both in any frame: each is normalised to the shared frame, and
 // the result is mapped back to the guide's). Shows progress unless --quiet. Throws
 // InvalidInputError on unusable meshes and SolverError when the Poisson system cannot be factored.
 // With a non-empty `image` and a positive `sil` weight the deformed mesh is also rendered in the
 // image's orthographic camera and compared with the mask (L1 on antialiased alpha).
-// extra_terms: further LossTerms from the caller (e.g. an image-embedding loss built on a model
-// the deform module does not know), added to the objective after the built-in ones; their
-// weights are looked up by name in config.weights (a name without a weight there is inactive).
+// extra_terms: called once after the built-in terms are made; its terms are added to the
+// objective after them, their weights looked up by name in config.weights (a name without a
+// weight there is inactive). A positive `embed` weight with no term reading it is refused
+// (InvalidInputError): it needs an image-encoder model.
 DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& config,
                              const ImageFit& image = {},
                              const IterationCallback& on_iteration = {},
-                             std::vector<std::unique_ptr<LossTerm>> extra_terms = {});
+                             const TermFactory& extra_terms = {});
 
 // The silhouette target of the `sil` term in the shared frame: the image's camera and its mask
 // (1 channel, values 0 or 1).
@@ -103,7 +118,7 @@ struct SilhouetteTarget {
 // (cd, cdrev), lap, triag, open (only with openings), repel, 2d (only with a positive weight; its
 // bank of max(48, views) guide renders is drawn here from a stream seeded by config.seed), sil
 // (only with a target), jac. Weights from config.weights, cd and cdrev scaled by
-// chamfer_schedule. loops: the template's openings (closed boundary loops, ordered vertices).
+// chamfer_schedule, embed (a term the caller adds) active only every config.embed_every iterations. loops: the template's openings (closed boundary loops, ordered vertices).
 DeformObjective make_deform_objective(const JacobianDeformer& deformer,
                                       const Eigen::Ref<const MatX3d>& G,
                                       const Eigen::Ref<const MatX3i>& GF, const DeformConfig& config,

@@ -40,14 +40,8 @@ void check_weight(const std::string& name, double value, const std::string& sour
     throw InvalidInputError(
         fmt::format("{}: weight '{}' must be a finite number >= 0, got {}", source, name, value));
   }
-  // The image-embedding term needs an image encoder (docs/PLUGINS.md, *Models*); without one a
-  // non-zero weight would be silently ignored, so it is refused.
-  if (name == "embed" && value != 0.0) {
-    throw InvalidInputError(fmt::format(
-        "{}: weight 'embed' needs an image-encoder model, which this build cannot load (LibTorch is not "
-        "built in); leave it at 0",
-        source));
-  }
+  // A non-zero 'embed' needs an image-encoder model (--embed-model): deform_to_guide refuses
+  // the weight when no term reads it, rather than ignoring it.
 }
 
 // Reads j[key] into `out` only if it is a value of exactly that type: an integer field takes an
@@ -108,6 +102,7 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "seed") read_field(j, "seed", c.seed, source);
     else if (key == "cd_decay_start") read_field(j, "cd_decay_start", c.cd_decay_start, source);
     else if (key == "cd_decay_final") read_field(j, "cd_decay_final", c.cd_decay_final, source);
+    else if (key == "embed_every") read_field(j, "embed_every", c.embed_every, source);
     else if (key == "conf_rest_every") read_field(j, "conf_rest_every", c.conf_rest_every, source);
     else if (key == "guide_resample_every") read_field(j, "guide_resample_every", c.guide_resample_every, source);
     else if (key == "mesh_resample_every") read_field(j, "mesh_resample_every", c.mesh_resample_every, source);
@@ -142,6 +137,7 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: need views >= 1 and view_size >= 16", source));
   if (c.cd_decay_start < 0 || !(c.cd_decay_final >= 0.0))
     throw InvalidInputError(fmt::format("{}: need cd_decay_start >= 0 and cd_decay_final >= 0", source));
+  if (c.embed_every < 1) throw InvalidInputError(fmt::format("{}: embed_every must be >= 1", source));
   if (c.conf_rest_every < 0)
     throw InvalidInputError(fmt::format("{}: conf_rest_every must be >= 0", source));
   if (c.guide_resample_every < 0 || c.mesh_resample_every < 1 ||
@@ -169,6 +165,7 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["cd_decay_start"] = c.cd_decay_start;
   j["cd_decay_final"] = c.cd_decay_final;
   j["conf_rest_every"] = c.conf_rest_every;
+  j["embed_every"] = c.embed_every;
   j["guide_resample_every"] = c.guide_resample_every;
   j["mesh_resample_every"] = c.mesh_resample_every;
   j["coarse_view_size"] = c.coarse_view_size;

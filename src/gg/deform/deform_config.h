@@ -35,6 +35,11 @@ struct DeformConfig {
   int cd_decay_start = 500;
   double cd_decay_final = 0.25;
 
+  // The image-embedding term (`embed`, gg/models) is evaluated only at iterations that are a
+  // multiple of embed_every (1 = every iteration); in between it is inactive: no value, no gradient,
+  // nothing reused from its last evaluation.
+  int embed_every = 1;
+
   // The conformal term's rest shape: 0 keeps the template's; K > 0 re-linearises it around the
   // current shape every K iterations (losses/conformal_loss.h).
   int conf_rest_every = 0;

@@ -41,6 +41,14 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
       if (config.weights.count(name)) j["loss_terms"][name] = value;
     j["loss_terms"]["total"] = r.history.back().total;
   }
+  // The image-embedding loss (mean cosine distance of the K views' embeddings) at every iteration
+  // it was evaluated (every embed_every-th).
+  nlohmann::json embed = nlohmann::json::array();
+  for (const IterationLog& log : r.history) {
+    const auto it = log.terms.find("embed");
+    if (it != log.terms.end()) embed.push_back({{"iteration", log.iteration}, {"distance", it->second}});
+  }
+  if (!embed.empty()) j["embedding_distance"] = embed;
   j["timings_s"] = r.timings;
   j["config"] = to_json(config);
   return j;

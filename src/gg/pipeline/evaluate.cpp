@@ -71,6 +71,12 @@ EvaluationInputs load_inputs(const fs::path& result, const EvaluateOptions& o, c
       }
     }
   }
+  if (o.picture_metrics) {
+    fs::path image = o.image;
+    if (image.empty() && fs::is_directory(result, ec) && fs::is_regular_file(result / "input.png", ec))
+      image = result / "input.png";
+    if (!image.empty()) in.image = read_image(image);
+  }
   in.result = read_mesh(mesh_file);
   check_has_shape(in.result, mesh_file.string());
   if (!in.result.texture_path.empty() && in.result.has_uvs() && fs::is_regular_file(in.result.texture_path, ec)) {
@@ -242,6 +248,8 @@ nlohmann::json evaluate_one(const EvaluationInputs& in, const EvaluateOptions& o
   TriMesh textured = in.result;
   textured.V = R.V_unwelded;
   if (!views_dir.empty()) fs::create_directories(views_dir);
+  const bool pictures = o.picture_metrics != nullptr;
+  std::vector<cv::Mat> textured_views, result_gray, guide_gray;
   for (std::size_t i = 0; i < views.size(); ++i) {
     const Camera& cam = views[i].camera;
     const cv::Mat rm = coverage_mask(R.V, R.F, cam);
@@ -255,12 +263,29 @@ nlohmann::json evaluate_one(const EvaluationInputs& in, const EvaluateOptions& o
       v["iou_target"] = iou_t.back();
     }
     j["views"].push_back(v);
-    if (views_dir.empty()) continue;
-    const cv::Mat pic = in.texture.empty() ? render_picture(R.V, R.F, cam, po)
+    if (views_dir.empty() && !pictures) continue;
+    const cv::Mat gray = render_picture(R.V, R.F, cam, po);
+    const cv::Mat pic = in.texture.empty() ? gray
                                            : render_textured(textured, in.texture, cam, {255, 255, 255}, 0.3).color;
+    const cv::Mat guide_pic = G ? render_picture(G->V, G->F, cam, po) : cv::Mat();
+    if (pictures) {
+      textured_views.push_back(pic);
+      result_gray.push_back(gray);
+      if (G) guide_gray.push_back(guide_pic);
+    }
+    if (views_dir.empty()) continue;
     write_png(pic, views_dir / fmt::format("result_{:02d}.png", i));
-    if (G) write_png(render_picture(G->V, G->F, cam, po), views_dir / fmt::format("guide_{:02d}.png", i));
+    if (G) write_png(guide_pic, views_dir / fmt::format("guide_{:02d}.png", i));
     if (T) write_png(render_picture(T->V, T->F, cam, po), views_dir / fmt::format("target_{:02d}.png", i));
+  }
+  if (pictures) {
+    const nlohmann::json pm =
+        o.picture_metrics(EvaluationPictures{in.name, textured_views, result_gray, guide_gray, in.image});
+    if (pm.contains("metrics"))
+      for (const auto& [k, val] : pm["metrics"].items()) m[k] = val;
+    if (pm.contains("views") && pm["views"].size() == j["views"].size())
+      for (std::size_t i = 0; i < pm["views"].size(); ++i)
+        for (const auto& [k, val] : pm["views"][i].items()) j["views"][i][k] = val;
   }
   if (G) {
     m["iou_guide_mean"] = mean_of(iou_g);
@@ -299,7 +324,7 @@ nlohmann::json evaluate_results(const EvaluateOptions& o) {
   if (o.view_size < 64 || o.view_size > 2048) throw UsageError(fmt::format("--view-size: must be 64..2048, got {}", o.view_size));
   if (o.samples < 100) throw UsageError(fmt::format("--samples: must be >= 100, got {}", o.samples));
   std::error_code ec;
-  for (const fs::path& f : {o.result, o.guide, o.target})
+  for (const fs::path& f : {o.result, o.guide, o.target, o.image})
     if (!f.empty() && !fs::exists(f, ec)) throw IoError(fmt::format("{}: no such file or folder", f.string()));
   if (o.result.empty()) throw UsageError("--result: required");
   // A folder without a result mesh of its own is a folder of results: its subfolders that have one.

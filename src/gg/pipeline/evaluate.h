@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,21 @@ struct EvaluationView {
 };
 std::vector<EvaluationView> evaluation_views(int size);
 
+// The pictures of one result that model-based metrics see (evaluate --clip-model/--lpips-model,
+// gg/models through the CLI), one per evaluation view: the result textured (shaded gray without a
+// texture), the result and the guide both shaded gray (guide_gray empty without a guide), and the
+// input picture (empty when there is none). The references live during the call only.
+struct EvaluationPictures {
+  const std::string& name;
+  const std::vector<cv::Mat>& textured;
+  const std::vector<cv::Mat>& result_gray;
+  const std::vector<cv::Mat>& guide_gray;
+  const cv::Mat& image;
+};
+// Returns {"metrics": {name: number}, "views": [one object per view, or empty]}, merged into the
+// result's metrics and per-view records. Throws InvalidInputError when a picture it needs is missing.
+using PictureMetrics = std::function<nlohmann::json(const EvaluationPictures&)>;
+
 struct EvaluateOptions {
   std::filesystem::path result;  // a generate/deform output folder, a folder of them, or a mesh
   std::filesystem::path guide;   // optional; default for a result folder: its guide.obj
@@ -34,6 +50,10 @@ struct EvaluateOptions {
   std::filesystem::path out;
   int view_size = 256;   // 64..2048
   int samples = 20000;   // Chamfer surface samples per mesh
+  // Optional model metrics; `image` is the input picture they compare with (default for a result
+  // folder: its input.png). Without picture_metrics no picture is read.
+  PictureMetrics picture_metrics;
+  std::filesystem::path image;
 };
 
 // One result, loaded: the mesh, its texture (empty when none) and the references.
@@ -43,6 +63,7 @@ struct EvaluationInputs {
   cv::Mat texture;
   std::optional<TriMesh> guide, target;
   int expected_openings = -1;  // the template's boundary-loop count from the result's report, else -1
+  cv::Mat image;               // the input picture (only read for picture_metrics), else empty
 };
 
 // The metrics of one result (flat numbers for the CSV under "metrics", per-view IoUs under

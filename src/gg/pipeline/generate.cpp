@@ -219,7 +219,7 @@ DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const
   }
   DeformStage d;
   d.result = with_source(o.template_spec, [&] {
-    DeformResult r = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration);
+    DeformResult r = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration, o.extra_terms);
     require_numerical_success(r);
     return r;
   });

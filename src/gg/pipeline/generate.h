@@ -76,6 +76,8 @@ struct GenerateOptions {
   bool repack_uvs = false;
   int repack_padding = 8;
   DeformConfig deform = default_generate_config();
+  // Further deformation terms (e.g. the image-embedding loss of --embed-model), see deform_to_guide.
+  TermFactory extra_terms;
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
   // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale

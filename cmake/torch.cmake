@@ -1,0 +1,22 @@
+# The optional LibTorch module gg_models (GG_WITH_TORCH, see CMakeLists.txt). Torch headers are
+# compiled only in gg_models' own .cpp files (they take ~15 s each on one core): torch is a PRIVATE
+# dependency, the module's public headers never include it.
+set(GG_HAVE_TORCH OFF)
+if(NOT GG_WITH_TORCH STREQUAL "OFF")
+  if(GG_WITH_TORCH STREQUAL "ON")
+    find_package(Torch REQUIRED)
+  else()
+    find_package(Torch QUIET)
+  endif()
+  if(Torch_FOUND OR TORCH_FOUND)
+    set(GG_HAVE_TORCH ON)
+  endif()
+endif()
+if(GG_HAVE_TORCH)
+  message(STATUS "garmentgen: LibTorch ${Torch_VERSION} found, building gg_models")
+  gg_module(models DEPS gg_deform gg_render gg_io)
+  target_link_libraries(gg_models PRIVATE torch)
+  target_compile_definitions(gg_models PRIVATE GG_TORCH_VERSION="${Torch_VERSION}")
+else()
+  message(STATUS "garmentgen: building without LibTorch (no --embed-model, --clip-model, --lpips-model)")
+endif()
