@@ -128,3 +128,50 @@ TEST(CliTexture, RepackUvsWritesTheRepackedLayout) {
   EXPECT_NEAR(area, report["uv_layout"]["uv_coverage"].get<double>(), 1e-6);
   fs::remove_all(d);
 }
+
+namespace {
+
+double top_y(const gg::TriMesh& m) { return m.V.col(1).maxCoeff(); }
+
+}  // namespace
+
+// generate --body default on a small drawn T-shirt: the body is fitted with a plausible spine,
+// the garment is dressed onto it and rests there. The bars (max strain <= 15%) are not met
+// by generated garments yet (docs/SIMULATE.md has the numbers: the deformed template's creases
+// stretch where the body fills them); what is asserted is what holds today and broke before.
+TEST(CliGenerate, BodyDefaultFitsAPlausibleBodyAndDrapesTheGarmentOnIt) {
+  const fs::path d = temp_dir("body");
+  write_fast_config(d / "fast.json");
+  ASSERT_EQ(run_cli("example-image tshirt --height 256 --out " + (d / "photo.png").string()).code, 0);
+  const CliResult r = run_cli("generate --quiet --image " + (d / "photo.png").string() +
+                              " --template tshirt --body default" + kFast + (d / "fast.json").string() +
+                              " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  const auto& body = report["body"];
+  // The fit: spine and chest within their joint limits (before: the spine twisted by 56 degrees).
+  for (const char* joint : {"spine", "chest"}) {
+    if (!body["fit"]["parameters"]["pose_axis_angle_deg"].contains(joint)) continue;
+    const auto a = body["fit"]["parameters"]["pose_axis_angle_deg"][joint];
+    EXPECT_LE(std::abs(a[0].get<double>()), 15.0 + 1e-6) << joint;
+    EXPECT_LE(std::abs(a[1].get<double>()), 8.0 + 1e-6) << joint;
+    EXPECT_LE(std::abs(a[2].get<double>()), 10.0 + 1e-6) << joint;
+  }
+  // The drape: the garment started partly inside the body and was dressed onto it.
+  const auto& drape = body["drape"];
+  EXPECT_GT(drape["dressing"]["initially_inside"].get<int>(), 0);
+  EXPECT_GT(drape["dressing"]["inset_m"].get<double>(), 0.0);
+  EXPECT_LT(drape["penetrating_fraction"].get<double>(), 0.02);
+  EXPECT_LT(drape["final"]["mean_strain"].get<double>(), 0.03);
+  EXPECT_LT(drape["final"]["max_strain"].get<double>(), 0.95);  // measured 0.81; was 1.06
+  const gg::TriMesh garment = gg::read_mesh(d / "out" / "garment.obj");
+  const gg::TriMesh draped = gg::read_mesh(d / "out" / "draped.obj");
+  ASSERT_EQ(draped.V.rows(), garment.V.rows());
+  ASSERT_TRUE(draped.V.allFinite());
+  // Resting on the body, not slid off it: its top stays at the shoulders (measured 5 cm lower:
+  // the neckline sags; a garment that slides off drops by a quarter of its length or more).
+  EXPECT_GT(top_y(draped), top_y(garment) - 0.1 * (top_y(garment) - garment.V.col(1).minCoeff()));
+  EXPECT_TRUE(fs::exists(d / "out" / "body.obj"));
+  EXPECT_TRUE(fs::exists(d / "out" / "renders" / "draped.png"));
+  fs::remove_all(d);
+}
