@@ -145,8 +145,22 @@ class Problem {
     const double s = std::exp(x[0]);
     const Eigen::Matrix3d R = rodrigues(x.segment<3>(1));
     MatX3d W = (s * rest(x) * R.transpose()).eval();
-    W.rowwise() += x.segment<3>(4).transpose();
+    Vector3d t = x.segment<3>(4);
+    if (anchored_) t -= s * R * anchor_;
+    W.rowwise() += t.transpose();
     return W;
+  }
+  // From now on the translation unknowns are where the rest-frame point `a` lands, so a change of
+  // scale scales the body about that point (e.g. its shoulders) instead of about its soles.
+  void anchor(VectorXd& x, const Vector3d& a) {
+    x.segment<3>(4) += std::exp(x[0]) * rodrigues(x.segment<3>(1)) * a;
+    anchor_ = a;
+    anchored_ = true;
+  }
+  void unanchor(VectorXd& x) {
+    if (!anchored_) return;
+    x.segment<3>(4) -= std::exp(x[0]) * rodrigues(x.segment<3>(1)) * anchor_;
+    anchored_ = false;
   }
   void clamp(VectorXd& x) const {
     x[0] = std::clamp(x[0], log_scale_lo_, log_scale_hi_);
@@ -267,6 +281,8 @@ class Problem {
   VectorXd x0_, scale_, lo_, hi_;
   VectorXd pose_weight_, pose_lo_, pose_hi_;  // per pose unknown: prior weight and bounds (joint_limits.h)
   double log_scale_lo_ = -1e9, log_scale_hi_ = 1e9;
+  Vector3d anchor_ = Vector3d::Zero();
+  bool anchored_ = false;
   mutable MatX3d cache_;
   mutable VectorXd cache_key_;
   mutable bool cache_valid_ = false;
@@ -337,6 +353,7 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
   std::vector<int> rigid = {0, 1, 2, 3, 4, 5, 6};
   VectorXd best_x;
   double best_e = 1e300;
+  Vector3d best_anchor = Vector3d::Zero();  // rest-frame point the garment's top was placed at
   const auto t_init = clk::now();
   std::vector<double> levels;
   const WornAt worn = worn_at(G, garment_F);
@@ -363,6 +380,7 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
     if (E < best_e) {
       best_e = E;
       best_x = x;
+      best_anchor = Vector3d(bcx, ly, zn > 0 ? zs / zn : 0.0);
     }
   }
   VectorXd x = best_x;
@@ -413,7 +431,11 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
   std::vector<int> non_rigid = {0};
   non_rigid.insert(non_rigid.end(), all.begin() + static_cast<std::ptrdiff_t>(rigid.size()), all.end());
   if (!o.penetration_moves_rigid) {
+    // Scaled about where the garment was placed (its top at the shoulders or the waist): scaled
+    // about the soles, a smaller body also dropped its shoulders out of the top it wears.
+    pb.anchor(x, best_anchor);
     run_stage("penetration", non_rigid, o.penetration_iterations, true);
+    pb.unanchor(x);
   } else {
     run_stage("penetration", all, o.penetration_iterations, true);
   }

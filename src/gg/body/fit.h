@@ -33,7 +33,8 @@ struct FitOptions {
   double min_height = 1.50, max_height = 2.00;
   double penetration_weight = 30.0;
   // Whether the interpenetration stage may also move and turn the body (false: scale, shape and
-  // pose only, so the placement found by the Chamfer stages is kept).
+  // pose only, the scale about the point the garment was placed at, so the placement found by
+  // the Chamfer stages is kept).
   bool penetration_moves_rigid = false;
   bool fit_pose = true;
   bool fit_shape = true;
