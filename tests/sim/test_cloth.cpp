@@ -277,3 +277,32 @@ TEST(BodySdf, MatchesExactSignedDistanceNearTheSurface) {
 }
 
 }  // namespace
+
+namespace {
+
+// Rest lengths given apart from the input shape: a sheet told that its edges are 10% shorter
+// shrinks by 10% in both directions without gravity, and measure() reports strain against them.
+TEST(ClothSolver, RestLengthsSetApartFromTheInputShape) {
+  const gg::TriMesh sheet = gg::sim::test::horizontal_sheet(0.4, 10, 0.0);
+  ClothParams params;
+  params.self_collision = false;
+  params.gravity.setZero();
+  params.air_damping = 5;
+  ClothSolver solver(sheet.V, sheet.F, params);
+  const Eigen::MatrixX2i& E = solver.edges();
+  Eigen::VectorXd l0(E.rows());
+  for (Eigen::Index e = 0; e < E.rows(); ++e) l0(e) = 0.9 * (sheet.V.row(E(e, 0)) - sheet.V.row(E(e, 1))).norm();
+  EXPECT_EQ(solver.measure().mean_strain, 0.0);
+  solver.set_rest_lengths(l0);
+  EXPECT_NEAR(solver.measure().mean_strain, 1.0 / 0.9 - 1.0, 1e-9);
+  for (int frame = 0; frame < 48; ++frame) solver.step(1.0 / 24);
+  EXPECT_LT(solver.measure().mean_strain, 0.01);
+  const MatX3d& X = solver.positions();
+  EXPECT_NEAR(X.col(0).maxCoeff() - X.col(0).minCoeff(), 0.9 * 0.4, 0.015);
+  EXPECT_NEAR(X.col(2).maxCoeff() - X.col(2).minCoeff(), 0.9 * 0.4, 0.015);
+  EXPECT_THROW(solver.set_rest_lengths(l0.head(3)), gg::InvalidInputError);
+  l0(0) = 0;
+  EXPECT_THROW(solver.set_rest_lengths(l0), gg::InvalidInputError);
+}
+
+}  // namespace

@@ -178,6 +178,25 @@ void ClothSolver::set_pinned(const std::vector<int>& vertices) {
   }
 }
 
+void ClothSolver::set_rest_lengths(const Eigen::VectorXd& rest_length) {
+  Impl& m = *impl_;
+  const Eigen::Index ne = m.model.E.rows();
+  if (rest_length.size() != ne) {
+    throw InvalidInputError("rest lengths: " + std::to_string(rest_length.size()) + " given for " +
+                            std::to_string(ne) + " edges");
+  }
+  if (!rest_length.allFinite() || !(rest_length.size() == 0 || rest_length.minCoeff() > 0)) {
+    throw InvalidInputError("rest lengths must be positive and finite");
+  }
+  m.model.rest_length = rest_length;
+  for (Eigen::Index e = 0; e < ne; ++e) {
+    const double a = m.model.edge_area(e), l0 = rest_length(e);
+    m.stretch_alpha(e) = a > 0 ? m.params.stretch_compliance * l0 * l0 / a : 0.0;
+  }
+}
+
+const Eigen::MatrixX2i& ClothSolver::edges() const { return impl_->model.E; }
+
 void ClothSolver::grab(int vertex, const Eigen::Vector3d& target) {
   Impl& m = *impl_;
   if (vertex < 0 || vertex >= m.x.rows()) {

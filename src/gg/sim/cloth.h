@@ -64,6 +64,12 @@ class ClothSolver {
 
   void set_body(const MatX3d& V, const MatX3i& F);  // static collider, metres
   void set_pinned(const std::vector<int>& vertices);
+  // Replaces the stretch rest lengths (m), one per edge of edges(), e.g. with a sewing pattern's
+  // 2D edge lengths so that the cloth relaxes towards the pattern instead of its input shape
+  // (bending rest angles, masses and self-collision distances stay those of the input). Throws
+  // InvalidInputError for a wrong count or lengths that are not positive and finite.
+  void set_rest_lengths(const Eigen::VectorXd& rest_length);
+  const Eigen::MatrixX2i& edges() const;  // #E by 2 unique edges (vertex indices)
   void grab(int vertex, const Eigen::Vector3d& target);  // interactive drag: vertex follows target
   void release();
   FrameStats step(double frame_dt);  // one frame = params.substeps substeps

@@ -226,11 +226,7 @@ SewnGarment sew_pattern(const Pattern& pat, const SewOptions& opt) {
     const SeamOffset off = seam_offset(d, {r.roll, r.bulge, r.spread}, h);
     X.row(v) = (q + dir * off.along + n * off.out).transpose();
   }
-  // Metres; centred on the Y axis, lowest point at y = 0.
-  m.V = X / 100.0;
-  const V3 lo = m.V.colwise().minCoeff().transpose(), hi = m.V.colwise().maxCoeff().transpose();
-  const V3 shift(-0.5 * (lo.x() + hi.x()), -lo.y(), -0.5 * (lo.z() + hi.z()));
-  m.V.rowwise() += shift.transpose();
+  m.V = X / 100.0;  // metres
   // UV islands, one per panel, at one scale.
   std::vector<P2> size(np), lo2(np);
   for (int p = 0; p < np; ++p) {
@@ -250,6 +246,11 @@ SewnGarment sew_pattern(const Pattern& pat, const SewOptions& opt) {
   for (int p = 0; p < np; ++p)
     for (Eigen::Index i = 0; i < meshes[p].P.rows(); ++i)
       m.UV.row(offset[p] + i) = (placed[p] + a * (meshes[p].P.row(i).transpose() - lo2[p])).transpose();
+  m.V = relax_garment(m, a, opt.relax);
+  // Centred on the Y axis, lowest point at y = 0.
+  const V3 lo = m.V.colwise().minCoeff().transpose(), hi = m.V.colwise().maxCoeff().transpose();
+  const V3 shift(-0.5 * (lo.x() + hi.x()), -lo.y(), -0.5 * (lo.z() + hi.z()));
+  m.V.rowwise() += shift.transpose();
   return out;
 }
 

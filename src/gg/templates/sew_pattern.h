@@ -10,6 +10,7 @@
 #include "gg/mesh/tri_mesh.h"
 #include "gg/templates/mesh_panel.h"
 #include "gg/templates/pattern.h"
+#include "gg/templates/relax_garment.h"
 
 namespace gg::templates {
 
@@ -27,6 +28,7 @@ struct RestShapeOptions {
 struct SewOptions {
   PanelMeshOptions mesh;  // particle distance (cm) and Lloyd passes
   RestShapeOptions rest;
+  RelaxOptions relax;    // the rounded shape relaxed to the pattern's edge lengths (gg/sim)
   double uv_gap = 0.01;  // UV units between islands and around the border
 };
 
