@@ -168,9 +168,9 @@ TEST(Generate, StagesReturnValuesAndWriteNothing) {
   EXPECT_FALSE(fs::exists(o.out));
   EXPECT_TRUE(fs::is_empty(d / "scratch"));
   EXPECT_EQ(g.mask.mask.size(), cv::Size(160, 200));
-  EXPECT_EQ(g.templ.name, "dress");
+  EXPECT_EQ(g.templ.name, "sleeveless-dress");
   ASSERT_TRUE(g.templ.ranking.is_array());
-  EXPECT_EQ(g.templ.ranking[0]["template"].get<std::string>(), "dress");
+  EXPECT_EQ(g.templ.ranking[0]["template"].get<std::string>(), "sleeveless-dress");
   EXPECT_EQ(g.deformation.garment.F, g.templ.mesh.F);
   EXPECT_EQ(g.deformation.garment.V, g.deformation.result.V);
   ASSERT_TRUE(g.texture.has_value());
@@ -179,7 +179,10 @@ TEST(Generate, StagesReturnValuesAndWriteNothing) {
   EXPECT_GT(iou, 0.5);
   EXPECT_LE(iou, 1.0);
   const nlohmann::json r = gg::generate_report(o, g);
-  EXPECT_EQ(r["template"], "dress");
+  EXPECT_EQ(r["template"], "sleeveless-dress");
+  EXPECT_EQ(r["template_choice"]["template"], "sleeveless-dress");
+  EXPECT_EQ(r["template_choice"]["runner_up"], g.templ.ranking[1]["template"]);
+  EXPECT_LE(r["template_choice"]["runner_up_score"].get<double>(), r["template_choice"]["score"].get<double>());
   EXPECT_EQ(r["fit"], g.fit);
   EXPECT_EQ(r["iterations_run"].get<int>(), 20);
   fs::remove_all(d);
@@ -202,11 +205,11 @@ TEST(Generate, BadImageLeavesNoOutput) {
 
 TEST(TemplateLibrary, AutoSelectionPrefersTheMatchingKind) {
   const cv::Mat tee = drawn_mask(gg::make_example_photo("tshirt", 300));
-  EXPECT_EQ(gg::rank_builtin_templates(tee).front().first, "tshirt");
+  const std::string first = gg::rank_library_templates(tee).front().name;
+  // Short sleeves: the t-shirt dress at its shortest is the known near-tie (test_template_choice.cpp).
+  EXPECT_TRUE(first == "t-shirt" || first == "polo-shirt" || first == "t-shirt-dress") << first;
   const cv::Mat dress = drawn_mask(gg::make_example_photo("dress", 300));
-  const auto ranking = gg::rank_builtin_templates(dress);
-  EXPECT_TRUE(ranking.front().first == "dress" || ranking.front().first == "tank-top")
-      << ranking.front().first;
+  EXPECT_EQ(gg::rank_library_templates(dress).front().name, "sleeveless-dress");
   EXPECT_THROW(gg::builtin_template("cape"), gg::InvalidInputError);
 }
 

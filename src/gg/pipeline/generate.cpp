@@ -134,12 +134,14 @@ TemplateStage choose_template(const GenerateOptions& o, const cv::Mat& mask) {
   TemplateStage t;
   t.name = o.template_spec;
   if (o.template_spec == "auto") {
-    const auto ranking = rank_builtin_templates(mask);
-    t.name = ranking.front().first;
+    const auto ranking = rank_library_templates(mask);
+    t.name = ranking.front().name;
     t.ranking = nlohmann::json::array();
-    for (const auto& [name, iou] : ranking) t.ranking.push_back({{"template", name}, {"silhouette_iou", iou}});
-    info("generate: template '{}' chosen (front silhouette IoU {:.3f})", t.name, ranking.front().second);
-    t.mesh = builtin_template(t.name);
+    for (const TemplateMatch& m : ranking)
+      t.ranking.push_back({{"template", m.name}, {"score", m.score}, {"parameters", m.parameters}});
+    info("generate: template '{}' chosen (shape score {:.3f}; runner-up '{}' {:.3f})", t.name, ranking[0].score,
+         ranking[1].name, ranking[1].score);
+    t.mesh = templates::make_garment(*templates::find_garment(t.name), ranking.front().parameters).mesh;
   } else {
     t.mesh = load_template(o.template_spec);
   }
@@ -395,7 +397,12 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
   if (!g.mask.candidates.is_null()) j["mask_candidates"] = g.mask.candidates;
   j["template"] = g.templ.name;
   if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
-  if (!g.templ.ranking.is_null()) j["template_ranking"] = g.templ.ranking;
+  if (!g.templ.ranking.is_null()) {
+    j["template_ranking"] = g.templ.ranking;
+    const auto& r = g.templ.ranking;
+    j["template_choice"] = {{"template", r[0]["template"]}, {"score", r[0]["score"]}, {"parameters", r[0]["parameters"]},
+                            {"runner_up", r[1]["template"]}, {"runner_up_score", r[1]["score"]}};
+  }
   j["template_units"] = {{"unit", unit_name(g.template_unit.unit)},
                          {"inferred", g.template_unit.inferred},
                          {"plausible", g.template_unit.plausible}};

@@ -107,7 +107,8 @@ MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image
 struct TemplateStage {
   TriMesh mesh;
   std::string name;        // the built-in name or the file as given
-  nlohmann::json ranking;  // for "auto": [{template, silhouette_iou}], best first; else null
+  // for "auto": [{template, score, parameters}] over the sewn library, best first; else null
+  nlohmann::json ranking;
 };
 TemplateStage choose_template(const GenerateOptions& options, const cv::Mat& mask);
 

@@ -239,10 +239,10 @@ button{margin-right:.4em}</style></head><body>
   };
   h += fmt::format("<tr><th>openings</th><td>{}</td><td>{}</td></tr></table></div>\n", loops(in), loops(out));
   if (r.contains("template_ranking")) {
-    h += "<h2>Template selection</h2><table><tr><th>template</th><th>front silhouette IoU</th></tr>\n";
+    h += "<h2>Template selection</h2><table><tr><th>template</th><th>shape score</th></tr>\n";
     for (const auto& e : r["template_ranking"])
       h += fmt::format("<tr><td>{}</td><td>{:.3f}</td></tr>\n", escape(e["template"].get<std::string>()),
-                       e["silhouette_iou"].get<double>());
+                       e["score"].get<double>());
     h += "</table>\n";
   }
   if (r.contains("body") && r["body"].contains("drape")) {

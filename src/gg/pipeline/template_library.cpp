@@ -1,12 +1,15 @@
 #include "gg/pipeline/template_library.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
 
 #include <fmt/core.h>
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
-#include "gg/eval/silhouette.h"
+#include "gg/pipeline/silhouette_features.h"
 #include "gg/io/mesh_io.h"
 #include "gg/mesh/garment_shapes.h"
 #include "gg/templates/garment_library.h"
@@ -42,30 +45,57 @@ TriMesh load_template(const std::string& spec) {
   return read_mesh(spec);
 }
 
-double front_silhouette_match(const TriMesh& mesh, const cv::Mat& mask, int size) {
-  // Both bounding boxes are stretched onto the same square (each axis on its own): proportions are
-  // left to the deformation, what is compared is the shape (sleeves, legs, flare).
-  const Eigen::RowVector2d lo = mesh.V.leftCols<2>().colwise().minCoeff();
-  const Eigen::RowVector2d hi = mesh.V.leftCols<2>().colwise().maxCoeff();
-  const Eigen::RowVector2d ext = (hi - lo).cwiseMax(1e-12);
-  MatX3d U = mesh.V;
-  U.col(0) = (mesh.V.col(0).array() - lo.x()) / ext.x();
-  U.col(1) = (mesh.V.col(1).array() - lo.y()) / ext.y();
-  const cv::Mat a = front_silhouette(U, mesh.F, SilhouetteWindow{0.0, 0.0, 1.0, size});
-  const cv::Rect box = cv::boundingRect(mask > 127);
-  if (box.area() == 0) throw InvalidInputError("template selection: the mask is empty");
-  cv::Mat b;
-  cv::resize(mask(box), b, cv::Size(size, size), 0, 0, cv::INTER_AREA);
-  return mask_iou(a, b > 127);
+cv::Mat pattern_front_mask(const templates::Pattern& pattern, int height) {
+  std::vector<std::vector<Eigen::Vector2d>> outlines;
+  Eigen::AlignedBox2d box;
+  for (const templates::Panel& panel : pattern.panels) {
+    const Eigen::Matrix3d R = panel.placement.rotation();
+    std::vector<Eigen::Vector2d> pts;
+    for (int e = 0; e < static_cast<int>(panel.edges.size()); ++e) {
+      const auto line = templates::edge_polyline(panel, e, 16);
+      for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+        const Eigen::Vector3d q = R * Eigen::Vector3d(line[k].x(), line[k].y(), 0) + panel.placement.translation;
+        pts.emplace_back(q.x(), q.y());
+        box.extend(pts.back());
+      }
+    }
+    outlines.push_back(std::move(pts));
+  }
+  const double s = (height - 1) / std::max(box.sizes().y(), 1e-9);
+  cv::Mat mask = cv::Mat::zeros(height, std::max(1, int(std::ceil(box.sizes().x() * s)) + 1), CV_8U);
+  for (const auto& pts : outlines) {
+    std::vector<cv::Point> poly;
+    for (const auto& p : pts)
+      poly.emplace_back(int(std::lround((p.x() - box.min().x()) * s)), int(std::lround((box.max().y() - p.y()) * s)));
+    cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
+  }
+  return mask;
 }
 
-std::vector<std::pair<std::string, double>> rank_builtin_templates(const cv::Mat& mask) {
-  std::vector<std::pair<std::string, double>> ranking;
-  for (const std::string& name : builtin_template_names()) {
-    ranking.emplace_back(name, front_silhouette_match(builtin_template(name), mask));
+std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
+  const SilhouetteFeatures target = silhouette_features(mask);
+  std::vector<TemplateMatch> ranking;
+  static const char* const kFitted[] = {"length", "sleeve_length", "chest", "hem", "width", "leg_opening", "sleeve_angle"};
+  for (const templates::GarmentKind& kind : templates::garment_library()) {
+    templates::ParameterValues v = templates::resolve_parameters(kind, {});
+    const auto distance = [&](const templates::ParameterValues& values) {
+      return feature_distance(target, silhouette_features(pattern_front_mask(kind.make(values))));
+    };
+    double best = distance(v);
+    for (int pass = 0; pass < 2; ++pass)
+      for (const char* name : kFitted) {
+        const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(),
+                                     [&](const templates::GarmentParameter& p) { return p.name == name; });
+        if (it == kind.parameters.end()) continue;
+        for (int k = 0; k <= 6; ++k) {
+          templates::ParameterValues trial = v;
+          trial[name] = it->min + (it->max - it->min) * k / 6.0;
+          if (const double d = distance(trial); d < best) best = d, v = std::move(trial);
+        }
+      }
+    ranking.push_back({kind.name, std::exp(-best), v});
   }
-  std::stable_sort(ranking.begin(), ranking.end(),
-                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::stable_sort(ranking.begin(), ranking.end(), [](const auto& a, const auto& b) { return a.score > b.score; });
   return ranking;
 }
 

@@ -1,5 +1,6 @@
 // The built-in template library (procedural sewing-panel garments) and automatic template
-// selection: each template's front silhouette, in the shared frame, against the garment mask.
+// selection: shape features of each library garment's projected front silhouette against the
+// garment mask's.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "gg/mesh/tri_mesh.h"
+#include "gg/templates/garment_library.h"
 
 namespace gg {
 
@@ -28,11 +30,22 @@ TriMesh builtin_template(const std::string& name);
 // A built-in template by name, or else the mesh file at `spec`.
 TriMesh load_template(const std::string& spec);
 
-// IoU between a mesh's front silhouette and a mask, each stretched so that its bounding box fills
-// the same square (x and y scaled separately: shape, not proportions, decides).
-double front_silhouette_match(const TriMesh& mesh, const cv::Mat& mask, int size = 128);
+// The front silhouette of a sewing pattern: every panel's outline placed in 3D (its placement) and
+// projected along -Z, drawn `height` pixels tall with its aspect kept, 255 inside.
+cv::Mat pattern_front_mask(const templates::Pattern& pattern, int height = 160);
 
-// Every built-in template ranked by front_silhouette_match, best first.
-std::vector<std::pair<std::string, double>> rank_builtin_templates(const cv::Mat& mask);
+struct TemplateMatch {
+  std::string name;                       // a garment of the sewn library
+  double score = 0;                       // exp(-feature distance), in (0, 1]
+  templates::ParameterValues parameters;  // fitted from the silhouette (all of the garment's)
+};
+
+// Every garment of the sewn library (gg/templates/garment_library.h) ranked by how well its front
+// silhouette's shape features (silhouette_features.h) match the mask's, best first. Each garment's
+// proportions (length, sleeve length, chest, hem, width, leg opening, sleeve angle, where it has
+// them) are first fitted to the silhouette by a coordinate search within their documented ranges,
+// so a long T-shirt is not mistaken for a dress for want of length. Throws InvalidInputError for an
+// empty mask.
+std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask);
 
 }  // namespace gg

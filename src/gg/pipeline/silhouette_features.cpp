@@ -1,0 +1,123 @@
+#include "gg/pipeline/silhouette_features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "gg/core/errors.h"
+
+namespace gg {
+namespace {
+
+// The largest 8-connected region, cropped to its bounding box and scaled (keeping its aspect) to
+// `side` pixels along its longer side.
+cv::Mat normalised_region(const cv::Mat& mask, int side) {
+  cv::Mat bin = mask > 127, labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bin, labels, stats, centroids, 8);
+  int best = -1;
+  for (int i = 1; i < n; ++i)
+    if (best < 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  if (best < 0) throw InvalidInputError("template selection: the mask is empty");
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  cv::Mat region = labels(box) == best;
+  const double s = double(side) / std::max(box.width, box.height);
+  cv::Mat out;
+  cv::resize(region, out, cv::Size(std::max(1, int(std::lround(box.width * s))), std::max(1, int(std::lround(box.height * s)))), 0,
+             0, cv::INTER_AREA);
+  return out > 127;
+}
+
+// Runs of inside pixels in row y at least `min_run` long: their count and the extent they span.
+struct RowRuns {
+  int count = 0, lo = -1, hi = -1;
+};
+RowRuns row_runs(const cv::Mat& m, int y, int min_run) {
+  RowRuns r;
+  const uchar* p = m.ptr<uchar>(y);
+  for (int x = 0; x < m.cols;) {
+    if (!p[x]) {
+      ++x;
+      continue;
+    }
+    int e = x;
+    while (e < m.cols && p[e]) ++e;
+    if (e - x >= min_run) {
+      ++r.count;
+      if (r.lo < 0) r.lo = x;
+      r.hi = e - 1;
+    }
+    x = e;
+  }
+  return r;
+}
+
+}  // namespace
+
+SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
+  const cv::Mat m = normalised_region(mask, 160);
+  const int H = m.rows, W = m.cols, min_run = std::max(1, W / 50);
+  SilhouetteFeatures f;
+  f.aspect = std::log(double(H) / W);
+  std::vector<RowRuns> rows(H);
+  std::vector<double> extent(H, 0);
+  double max_extent = 1;
+  for (int y = 0; y < H; ++y) {
+    rows[y] = row_runs(m, y, min_run);
+    extent[y] = rows[y].count ? rows[y].hi - rows[y].lo + 1 : 0;
+    max_extent = std::max(max_extent, extent[y]);
+  }
+  const auto mean_extent = [&](int y0, int y1) {
+    double s = 0;
+    for (int y = y0; y < y1; ++y) s += extent[y];
+    return s / std::max(1, y1 - y0) / max_extent;
+  };
+  for (int i = 0; i < SilhouetteFeatures::kRows; ++i)
+    f.width[i] = mean_extent(i * H / SilhouetteFeatures::kRows, std::max(i * H / SilhouetteFeatures::kRows + 1, (i + 1) * H / SilhouetteFeatures::kRows));
+  const int band = std::max(1, H / 20);
+  f.top_width = mean_extent(0, band);
+  f.hem_width = mean_extent(H - band, H);
+  // Leg gap: the rows, from near the bottom up, whose centre (the middle of the row's extent) is
+  // outside with a lobe on either side; it must start within the bottom tenth (anti-aliased or
+  // ragged hem rows below it are skipped), so a neckline between two straps does not count.
+  const auto parted = [&](int y) {
+    const RowRuns& r = rows[y];
+    return r.count >= 2 && !m.at<uchar>(y, (r.lo + r.hi) / 2);
+  };
+  int row = H - 1;
+  while (row >= H - std::max(1, H / 10) && !parted(row)) --row;
+  int gap = 0;
+  for (; row >= 0 && parted(row); --row) ++gap;
+  f.leg_gap = gap >= std::max(2, H / 30) ? double(gap) / H : 0.0;  // a ragged hem row or two is no gap
+  int three = 0;
+  for (int y = 0; y < H; ++y) three += rows[y].count >= 3;
+  f.arm_gap = double(three) / H;
+  // Neck: the top contour (first inside row) at the centre column against its highest point.
+  const int cx = W / 2;
+  int top_centre = H, top = H;
+  for (int x = 0; x < W; ++x) {
+    int y = 0;
+    while (y < H && !m.at<uchar>(y, x)) ++y;
+    top = std::min(top, y);
+    if (std::abs(x - cx) <= std::max(1, W / 40)) top_centre = std::min(top_centre, y);
+  }
+  f.neck_dip = double(std::min(top_centre, H) - top) / H;
+  cv::Mat mirrored;
+  cv::flip(m, mirrored, 1);
+  const double inter = cv::countNonZero(m & mirrored), uni = cv::countNonZero(m | mirrored);
+  f.symmetry = uni > 0 ? inter / uni : 1.0;
+  return f;
+}
+
+double feature_distance(const SilhouetteFeatures& a, const SilhouetteFeatures& b) {
+  double profile = 0;
+  for (int i = 0; i < SilhouetteFeatures::kRows; ++i) profile += std::abs(a.width[i] - b.width[i]);
+  profile /= SilhouetteFeatures::kRows;
+  return 1.5 * std::abs(a.aspect - b.aspect) + 4.0 * profile + 3.0 * std::abs(a.leg_gap - b.leg_gap) +
+         2.0 * std::abs(a.arm_gap - b.arm_gap) + 2.0 * std::abs(a.neck_dip - b.neck_dip) +
+         1.0 * std::abs(a.top_width - b.top_width) + 1.0 * std::abs(a.hem_width - b.hem_width);
+}
+
+}  // namespace gg

@@ -1,0 +1,33 @@
+// Shape features of a garment silhouette that survive framing (crop, margins, image aspect, scale):
+// the bounding box's aspect, the row-width profile, leg and arm gaps (trouser legs, sleeves hanging
+// apart from the body), the neck dip, top and hem widths and left-right symmetry, computed the same
+// way from an image mask and from a template's projected front silhouette.
+#pragma once
+
+#include <array>
+
+#include <opencv2/core.hpp>
+
+namespace gg {
+
+struct SilhouetteFeatures {
+  static constexpr int kRows = 16;
+  double aspect = 0;                    // log(height / width) of the bounding box
+  std::array<double, kRows> width{};    // row extents at kRows heights, top to bottom, / max extent
+  double leg_gap = 0;    // fraction of the height, from the bottom, where the centre column is empty between two lobes
+  double arm_gap = 0;    // fraction of the rows crossed three or more times (sleeves apart from the body)
+  double neck_dip = 0;   // depth of the top contour at the centre below its highest point / height
+  double top_width = 0;  // mean extent of the top 5% of rows / max extent (waist, neck and shoulders)
+  double hem_width = 0;  // mean extent of the bottom 5% of rows / max extent
+  double symmetry = 0;   // IoU of the silhouette with its mirror image about its bounding box centre
+};
+
+// Features of the largest connected region of `mask` (8-bit, > 127 inside). Throws
+// InvalidInputError when the mask is empty.
+SilhouetteFeatures silhouette_features(const cv::Mat& mask);
+
+// Weighted L1 distance between two feature sets (0: same shape). Symmetry is not compared (every
+// template is symmetric); it tells how far an image's silhouette can be trusted.
+double feature_distance(const SilhouetteFeatures& image, const SilhouetteFeatures& templ);
+
+}  // namespace gg
