@@ -119,6 +119,7 @@ MaskStage garment_mask(const GenerateOptions& o, const GarmentImage& image) {
     m.method = std::move(seg.method);
     m.warnings = std::move(seg.warnings);
     m.confidence = seg.confidence;
+    m.key_threshold = seg.key_threshold;
     for (const auto& c : seg.candidates) {
       m.candidates.push_back({{"name", c.name},
                               {"score", c.score},
@@ -395,6 +396,7 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
   j["mask_method"] = g.mask.method;
   j["mask_confidence"] = g.mask.confidence;
   if (!g.mask.candidates.is_null()) j["mask_candidates"] = g.mask.candidates;
+  if (g.mask.key_threshold > 0.0) j["mask_key_threshold_delta_e"] = g.mask.key_threshold;
   j["template"] = g.templ.name;
   if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
   if (!g.templ.ranking.is_null()) {
@@ -504,6 +506,7 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
     const auto t_body = StageClock::now();
     DrapeOptions d;
     d.body = o.body;
+    d.frames = o.drape_frames;
     report["body"] = fit_and_drape(garment, dir, d);
     body_seconds = seconds_since(t_body);
     written.insert(written.end(), {"draped.obj", "body.obj"});
@@ -567,6 +570,9 @@ void check_options(const GenerateOptions& o) {
   positive(o.caption_timeout_s, "--caption-timeout");
   positive(o.enhance_timeout_s, "--enhance-timeout");
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
+  if (o.drape_frames < 1 || o.drape_frames > 2400) {
+    throw UsageError(fmt::format("--drape-frames: must be 1..2400, got {}", o.drape_frames));
+  }
   if (o.repack_padding < 0 || o.repack_padding > 256) {
     throw UsageError(fmt::format("--repack-padding: must be 0..256 texels, got {}", o.repack_padding));
   }
