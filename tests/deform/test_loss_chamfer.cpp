@@ -57,6 +57,29 @@ TEST(ChamferLoss, MatchesBruteForce) {
   EXPECT_GT(v.reverse, 0.0);
 }
 
+// The trees are searched in single precision; the distances are double. On dense clouds (many
+// near ties) the value stays within float resolution of the double brute force.
+TEST(ChamferLoss, SinglePrecisionSearchMatchesDoubleBruteForceOnDenseClouds) {
+  const gg::TriMesh m = gg::make_icosphere(1.0, 3);
+  gg::Rng rng(11);
+  const auto s = gg::sample_surface(m.V, m.F, 1500, rng);
+  gg::Rng rq(12);
+  const auto g = gg::sample_surface(gg::test::jitter(1.05 * m.V, 0.02, 6), m.F, 1500, rq);
+  // Far from the origin, where single precision is coarsest relative to the spacing.
+  const Eigen::RowVector3d offset(3.0, -2.0, 1.5);
+  MatX3d V = m.V, Q = g.points, P = s.points;
+  V.rowwise() += offset;
+  Q.rowwise() += offset;
+  P.rowwise() += offset;
+  gg::ChamferLoss loss(Q);
+  const auto v = loss.evaluate(V, m.F, s, {}, nullptr);
+  const auto ref = brute_force(P, Q, s.face, {});
+  EXPECT_NEAR(v.forward, ref.forward, 1e-6 * ref.forward);
+  EXPECT_NEAR(v.reverse, ref.reverse, 1e-6 * ref.reverse);
+  EXPECT_GE(v.forward, ref.forward - 1e-15);  // never nearer than the true nearest point
+  EXPECT_GE(v.reverse, ref.reverse - 1e-15);
+}
+
 TEST(ChamferLoss, GradientMatchesFiniteDifferences) {
   const gg::TriMesh m = gg::make_icosphere(1.0, 1);
   const MatX3d V = gg::test::jitter(m.V, 0.05, 9);

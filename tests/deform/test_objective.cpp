@@ -3,6 +3,8 @@
 // central finite differences in (J, t) together, in the Chamfer decay phase and with `jac` on.
 #include <gtest/gtest.h>
 
+#include "gg/core/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -159,6 +161,52 @@ TEST(DeformObjective, RenderTermsJoinTheSameObjective) {
   EXPECT_LT(worst_fd_error(obj, P, 10, 4, 1e-4, &total, &log), 5e-2);
   ASSERT_TRUE(log.count("2d"));
   EXPECT_GT(log["2d"], 0.0);
+}
+
+// Position terms that draw no random numbers run concurrently with those that do; the result
+// must be the one of evaluating every term in order, for any thread count.
+TEST(DeformObjective, ConcurrentTermsGiveTheSequentialResult) {
+  const Problem s = tube_and_barrel();
+  gg::DeformConfig cfg = objective_config();
+  cfg.weights["2d"] = 2.0;
+  const gg::JacobianDeformer deformer(s.V0, s.F);
+  const Eigen::MatrixXd P = perturbed_parameters(deformer, 0.03, 6);
+  const Eigen::Index nF = deformer.num_faces();
+  auto evaluate = [&](int threads, Eigen::MatrixXd* g, gg::LossLog* log) {
+    gg::set_num_threads(threads);
+    gg::DeformObjective obj = gg::make_deform_objective(deformer, s.G, s.GF, cfg, s.loops);
+    gg::Rng rng(5);
+    const double e = obj.value_and_gradient(P, 0, rng, g, *log);
+    gg::set_num_threads(0);
+    return e;
+  };
+  Eigen::MatrixXd g1, g2;
+  gg::LossLog l1, l2;
+  const double e1 = evaluate(1, &g1, &l1);
+  const double e2 = evaluate(2, &g2, &l2);
+  EXPECT_EQ(e1, e2);
+  EXPECT_EQ((g1 - g2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(l1, l2);
+
+  // The definition: every active term in order, position terms first.
+  gg::DeformObjective obj = gg::make_deform_objective(deformer, s.G, s.GF, cfg, s.loops);
+  const MatX3d V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
+  gg::Rng rng(5);
+  const gg::LossState state{V, P.topRows(3 * nF), 0, &rng, &obj.weights()};
+  double expected = 0.0;
+  int draws = 0, no_draws = 0;
+  for (const gg::LossDomain domain : {gg::LossDomain::kPositions, gg::LossDomain::kJacobians}) {
+    for (const auto& term : obj.terms()) {
+      if (term->domain() != domain || !term->active(state)) continue;
+      MatX3d g;
+      gg::LossLog log;
+      expected += term->value_and_gradient(state, &g, log);
+      if (domain == gg::LossDomain::kPositions) ++(term->draws_random() ? draws : no_draws);
+    }
+  }
+  EXPECT_EQ(e2, expected);
+  EXPECT_GE(draws, 2);     // chamfer and 2d
+  EXPECT_GE(no_draws, 3);  // lap, triag, open, repel
 }
 
 TEST(DeformObjective, TermsAreTimedAndInactiveTermsSkipped) {

@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <memory>
@@ -36,6 +37,15 @@ void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                     [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b) {
+  if (num_threads() == 1) {
+    a();
+    b();
+    return;
+  }
+  tbb::parallel_invoke(a, b);
 }
 
 std::size_t num_chunks(std::size_t n, std::size_t chunk) { return (n + chunk - 1) / chunk; }

@@ -19,6 +19,10 @@ void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size
 // Deterministic chunked map-reduce: the range [0, n) is cut into fixed chunks of `chunk` items
 // (independent of the thread count); body(chunk_index, begin, end) runs in parallel; the caller
 // merges the per-chunk results in index order afterwards.
+// Runs a() and b() concurrently (one after the other with a single thread); both return before
+// it does. For independent pieces of work whose results the caller combines in a fixed order.
+void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b);
+
 std::size_t num_chunks(std::size_t n, std::size_t chunk);
 void parallel_chunks(std::size_t n, std::size_t chunk,
                      const std::function<void(std::size_t, std::size_t, std::size_t)>& body);

@@ -81,6 +81,12 @@ class LossTerm {
   // names, with any diagnostics. Throws InvalidInputError on inputs of the wrong shape.
   virtual double value_and_gradient(const LossState& state, MatX3d* grad, LossLog& log) = 0;
 
+  // Whether value_and_gradient draws from state.rng. The objective evaluates the terms that do
+  // one after the other in their order (so a run's random stream does not depend on timing) and
+  // the others concurrently with them; a term that does not draw and keeps no state shared with
+  // other terms may say false. Default true.
+  virtual bool draws_random() const { return true; }
+
  private:
   std::string name_;
   LossDomain domain_;

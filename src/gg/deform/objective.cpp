@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
+#include "gg/core/parallel.h"
 
 namespace gg {
 namespace {
@@ -48,10 +49,31 @@ double DeformObjective::value_and_gradient(const Eigen::Ref<const Eigen::MatrixX
     total += term.value_and_gradient(state, g, log);
     seconds_[term.name()] += seconds_since(t0);
   };
-  for (const auto& term : terms_) {
-    if (term->domain() != LossDomain::kPositions || !term->active(state)) continue;
-    run(*term);
-    if (grad_P) grad_V_ += g_;
+  // Position terms: those that draw from the random stream run one after the other in their
+  // order, concurrently with the others; values, logs and gradients are then combined in term
+  // order, so the result is the same as evaluating them one by one (and with any thread count).
+  std::vector<std::size_t> active;
+  for (std::size_t i = 0; i < terms_.size(); ++i)
+    if (terms_[i]->domain() == LossDomain::kPositions && terms_[i]->active(state)) active.push_back(i);
+  term_grads_.resize(terms_.size());
+  term_logs_.assign(terms_.size(), LossLog{});
+  term_values_.assign(terms_.size(), 0.0);
+  term_seconds_.assign(terms_.size(), 0.0);
+  auto evaluate_where = [&](bool draws) {
+    for (const std::size_t i : active) {
+      if (terms_[i]->draws_random() != draws) continue;
+      const auto t0 = Clock::now();
+      term_values_[i] = terms_[i]->value_and_gradient(state, grad_P ? &term_grads_[i] : nullptr,
+                                                      term_logs_[i]);
+      term_seconds_[i] = seconds_since(t0);
+    }
+  };
+  parallel_invoke([&] { evaluate_where(true); }, [&] { evaluate_where(false); });
+  for (const std::size_t i : active) {
+    total += term_values_[i];
+    for (auto& [name, value] : term_logs_[i]) log[name] = value;
+    seconds_[terms_[i]->name()] += term_seconds_[i];
+    if (grad_P) grad_V_ += term_grads_[i];
   }
   if (grad_P) {
     const auto t0 = Clock::now();

@@ -40,7 +40,7 @@ class DeformObjective {
   double value_and_gradient(const Eigen::Ref<const Eigen::MatrixXd>& P, int iteration, Rng& rng,
                             Eigen::MatrixXd* grad_P, LossLog& log);
 
-  // Wall seconds so far per term name, plus "backward" (the adjoint solve) and anything recorded
+  // Wall seconds so far per term name (position terms overlap in time: see value_and_gradient), plus "backward" (the adjoint solve) and anything recorded
   // with add_seconds (set-up work of the terms, e.g. "guide_views").
   const std::map<std::string, double>& seconds() const { return seconds_; }
   void add_seconds(const std::string& name, double s) { seconds_[name] += s; }
@@ -51,6 +51,10 @@ class DeformObjective {
   std::vector<std::unique_ptr<LossTerm>> terms_;
   std::map<std::string, double> seconds_;
   MatX3d grad_V_, g_;
+  // Per-term results of one evaluation (position terms run concurrently; see the .cpp).
+  std::vector<MatX3d> term_grads_;
+  std::vector<LossLog> term_logs_;
+  std::vector<double> term_values_, term_seconds_;
 };
 
 }  // namespace gg

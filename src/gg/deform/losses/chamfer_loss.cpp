@@ -15,11 +15,15 @@ namespace {
 
 using RowPoints = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-// nanoflann dataset adaptor over a row-major #P by 3 matrix (which must outlive the tree).
+using RowPointsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+// nanoflann dataset adaptor over a row-major #P by 3 matrix (which must outlive the tree). The
+// trees are searched in single precision (half the memory traffic of double, and twice the
+// lanes); distances that enter the loss are recomputed in double from the double points.
 struct PointCloud {
-  const RowPoints* pts = nullptr;
+  const RowPointsF* pts = nullptr;
   std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(pts->rows()); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const {
+  float kdtree_get_pt(std::size_t i, std::size_t d) const {
     return (*pts)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
   }
   template <class BBox>
@@ -29,18 +33,22 @@ struct PointCloud {
 };
 
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, PointCloud, double, std::uint32_t>, PointCloud, 3,
+    nanoflann::L2_Simple_Adaptor<float, PointCloud, float, std::uint32_t>, PointCloud, 3,
     std::uint32_t>;
 
 constexpr std::size_t kLeafSize = 10;
 constexpr std::size_t kQueryGrain = 512;
 
-// For every row of `queries`, the index of and squared distance to its nearest point in `tree`
-// (built over `points`). hint: empty, or one index into `points` per query whose distance seeds
-// the search's bound (the result is still the nearest point; a good hint, such as the previous
-// iteration's neighbour, lets the search skip most of the tree). Each query is independent, so
-// the result does not depend on the thread count.
-void nearest_all(const KdTree& tree, const RowPoints& points, const RowPoints& queries,
+// For every row of `queries`, the index of its nearest point in `tree` (built over `pointsf`,
+// the single-precision copy of `points`) and the squared distance to it in double precision.
+// hint: empty, or one index into `points` per query whose distance seeds the search's bound (the
+// result is still the nearest point; a good hint, such as the previous iteration's neighbour,
+// lets the search skip most of the tree). Each query is independent, so the result does not
+// depend on the thread count. Nearest is decided in single precision: between two points whose
+// distances agree to about 1e-7 relative the choice may differ from a double search, which
+// changes the loss by as little.
+void nearest_all(const KdTree& tree, const RowPoints& points, const RowPointsF& pointsf,
+                 const RowPoints& queries, const RowPointsF& queriesf,
                  const std::vector<std::uint32_t>& hint, std::vector<std::uint32_t>& idx,
                  std::vector<double>& d2) {
   const std::size_t n = static_cast<std::size_t>(queries.rows());
@@ -52,15 +60,20 @@ void nearest_all(const KdTree& tree, const RowPoints& points, const RowPoints& q
       [&](std::size_t b, std::size_t e) {
         const nanoflann::SearchParams params;
         for (std::size_t i = b; i < e; ++i) {
-          const double* q = queries.data() + 3 * i;
-          nanoflann::KNNResultSet<double, std::uint32_t> result(1);
-          result.init(&idx[i], &d2[i]);
+          const float* qf = queriesf.data() + 3 * i;
+          float df = 0.0f;
+          nanoflann::KNNResultSet<float, std::uint32_t> result(1);
+          result.init(&idx[i], &df);
           if (hinted && hint[i] < static_cast<std::uint32_t>(points.rows())) {
-            const double* p = points.data() + 3 * std::size_t(hint[i]);
-            const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+            const float* p = pointsf.data() + 3 * std::size_t(hint[i]);
+            const float dx = qf[0] - p[0], dy = qf[1] - p[1], dz = qf[2] - p[2];
             result.addPoint(dx * dx + dy * dy + dz * dz, hint[i]);
           }
-          tree.findNeighbors(result, q, params);
+          tree.findNeighbors(result, qf, params);
+          const double* q = queries.data() + 3 * i;
+          const double* p = points.data() + 3 * std::size_t(idx[i]);
+          const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+          d2[i] = dx * dx + dy * dy + dz * dz;
         }
       },
       kQueryGrain);
@@ -70,6 +83,7 @@ void nearest_all(const KdTree& tree, const RowPoints& points, const RowPoints& q
 
 struct ChamferLoss::GuideIndex {
   RowPoints Q;
+  RowPointsF Qf;
   PointCloud cloud;
   std::unique_ptr<KdTree> tree;
 };
@@ -89,7 +103,8 @@ void ChamferLoss::set_guide_points(const Eigen::Ref<const MatX3d>& Q) {
   // moving the loss does not invalidate either.
   auto g = std::make_unique<GuideIndex>();
   g->Q = Q;
-  g->cloud.pts = &g->Q;
+  g->Qf = g->Q.cast<float>();
+  g->cloud.pts = &g->Qf;
   g->tree =
       std::make_unique<KdTree>(3, g->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   guide_ = std::move(g);
@@ -132,13 +147,15 @@ ChamferValue ChamferLoss::evaluate(const Eigen::Ref<const MatX3d>& V,
   static const std::vector<std::uint32_t> kNoHints;
   std::vector<std::uint32_t> nn_fwd, nn_rev;
   std::vector<double> d_fwd, d_rev;
-  nearest_all(*guide_->tree, Q, P, hints ? hints->forward : kNoHints, nn_fwd, d_fwd);
+  const RowPointsF Pf = P.cast<float>();
+  nearest_all(*guide_->tree, Q, guide_->Qf, P, Pf, hints ? hints->forward : kNoHints, nn_fwd,
+              d_fwd);
 
   // Reverse: guide samples -> tree over the current mesh samples.
   PointCloud mesh_cloud;
-  mesh_cloud.pts = &P;
+  mesh_cloud.pts = &Pf;
   KdTree mesh_tree(3, mesh_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
-  nearest_all(mesh_tree, P, Q, hints ? hints->reverse : kNoHints, nn_rev, d_rev);
+  nearest_all(mesh_tree, P, Pf, Q, guide_->Qf, hints ? hints->reverse : kNoHints, nn_rev, d_rev);
 
   ChamferValue out;
   double sum_fwd = 0.0;

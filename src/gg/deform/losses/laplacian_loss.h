@@ -30,6 +30,7 @@ struct LaplacianLossOptions {
 // A LossTerm named "lap" over positions.
 class LaplacianLoss : public WeightedLossTerm {
  public:
+  bool draws_random() const override { return false; }
   // V0 #V by 3 template positions, F #F by 3 faces. Builds L once. Throws InvalidInputError on
   // out-of-range faces or a template without edges of positive length.
   LaplacianLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,

@@ -35,6 +35,7 @@ double opening_ratio(const Eigen::Ref<const MatX3d>& V, const std::vector<int>& 
 // A LossTerm named "open" over positions.
 class OpeningLoss : public WeightedLossTerm {
  public:
+  bool draws_random() const override { return false; }
   // V0 #V by 3 template positions; loops: ordered vertex cycles (the closing edge back to the
   // first vertex is implied). Throws InvalidInputError for a loop with fewer than 3 vertices, an
   // out-of-range index, or a loop whose template ratio is 0 (a degenerate opening).

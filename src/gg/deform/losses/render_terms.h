@@ -42,6 +42,7 @@ class MultiViewRenderTerm : public WeightedLossTerm {
 // IoU of the render against the mask as the diagnostic "sil_iou" (the convergence stop reads it).
 class SilhouetteTerm : public WeightedLossTerm {
  public:
+  bool draws_random() const override { return false; }
   SilhouetteTerm(const Eigen::Ref<const MatX3i>& F, const RenderLossOptions& options,
                  const Camera& camera, RenderImage mask);
 

@@ -24,6 +24,7 @@ struct RepulsionLossOptions {
 // A LossTerm named "repel" over positions.
 class RepulsionLoss : public WeightedLossTerm {
  public:
+  bool draws_random() const override { return false; }
   // V0 #V by 3 template positions, F #F by 3 (only used for the mean edge length). Throws
   // InvalidInputError on an empty template or a non-positive radius.
   RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,

@@ -45,6 +45,7 @@ struct TriangleLossValue {
 // A LossTerm named "triag" over positions (E_triag; the best-fit scale s* is logged as "scale").
 class TriangleLoss : public WeightedLossTerm {
  public:
+  bool draws_random() const override { return false; }
   // V0 #V by 3 template positions, F #F by 3. Throws InvalidInputError on out-of-range faces or a
   // template with no edge of positive length or no face of positive area.
   TriangleLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Ref<const MatX3i>& F,
