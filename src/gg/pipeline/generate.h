@@ -78,6 +78,7 @@ struct GenerateOptions {
   DeformConfig deform = default_generate_config();
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
+  int drape_frames = 120;  // with `body`: frames of the drape (24 per second)
   // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale
   // unless the result's height or width is given (metres, > 0).
   std::string template_units;
@@ -98,6 +99,7 @@ struct MaskStage {
   std::string method;  // how it was made ("mask file", "alpha", "keying+grabcut", ...)
   double confidence = 1.0;  // the segmentation's confidence (1 for a mask file)
   nlohmann::json candidates;  // the segmentation's candidates [{name, score, compactness, edge_support}]
+  double key_threshold = 0.0;  // Delta E of the keying that won (0 when not keyed)
   std::vector<std::string> warnings;
 };
 MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image);
