@@ -2,7 +2,7 @@
 // runs, on the built-in T-shirt (about 2.6K vertices), pinned at the top as without a body, and
 // resting on a body (an ellipsoid under its shoulders; the collision cost per vertex is a grid
 // look-up, whatever the body), with the session's settings (one thread, 4 stretch passes, 2 limit
-// rounds) and, for comparison, the drape's 8 and 5 on all threads.
+// rounds) and, for comparison, on all threads and with the drape's 8 and 5.
 // Frames per second the page can receive = 1000 / wall ms per frame.
 //
 //   build/bin/bench_serve --benchmark_min_time=2
@@ -28,7 +28,8 @@ static void BM_StudioClothFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_StudioClothFrame)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Arg 0: the session's settings; 1: the drape's iterations on all threads.
+// Arg 0: the session's settings; 1: the drape's iterations on all threads; 2: the session's
+// iterations on all threads.
 static void BM_StudioClothFrameOnBody(benchmark::State& state) {
   const gg::TriMesh shirt = gg::builtin_template("tshirt");
   const gg::WeldResult w = gg::weld_positions(shirt.V, shirt.F, 1e-7);
@@ -41,8 +42,8 @@ static void BM_StudioClothFrameOnBody(benchmark::State& state) {
   if (state.range(0) == 1) {
     o.stretch_iterations = 8;
     o.limit_iterations = 5;
-    o.threads = gg::num_threads();
   }
+  if (state.range(0) >= 1) o.threads = gg::num_threads();
   gg::sim::ClothSolver solver(w.V, w.F, gg::serve::interactive_cloth_params(o));
   solver.set_body(body.V, body.F);
   gg::run_with_threads(o.threads, [&] {
@@ -52,6 +53,6 @@ static void BM_StudioClothFrameOnBody(benchmark::State& state) {
   state.counters["vertices"] = double(w.V.rows());
   state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_StudioClothFrameOnBody)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StudioClothFrameOnBody)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

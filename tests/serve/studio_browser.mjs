@@ -143,7 +143,11 @@ try {
     const s = (performance.now() - t) / 1000;
     return { received: (c.framesReceived - r0) / s, rendered: (c.framesRendered - d0) / s, vertices: c.vertices };
   });
+  // The server's own step time over the same seconds tells the simulation's speed from the
+  // machine's load (the page, its software GL and other programs share the CPU with it).
+  rate.server = await page.evaluate(async () => (await fetch(`/api/cloth/${window.studio.cloth.session}`)).json());
   measurements.cloth = rate;
+  console.log(`info server: ${rate.server.frames} frames stepped, ${rate.server.mean_step_ms.toFixed(1)} ms mean step`);
   check(rate.received >= 30, `cloth frames received: ${rate.received.toFixed(1)}/s for ${rate.vertices} vertices`);
   // Drawing speed depends on the GL: headless chromium renders with SwiftShader (software) on the
   // CPU the simulation shares, so it is reported, not held to the budget.

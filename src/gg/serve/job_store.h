@@ -47,7 +47,7 @@ struct JobInput {
 };
 
 // Frames (24 per second) of the drape on the built-in body a studio job runs.
-inline constexpr int kStudioDrapeFrames = 24;
+inline constexpr int kStudioDrapeFrames = 12;
 
 // `generate` arguments for the studio's options JSON (iterations, seed, texture_size, weights,
 // sketch, guide_thickness, prompt, body: "default" (also when absent) = generate --body default
