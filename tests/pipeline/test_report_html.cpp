@@ -64,7 +64,7 @@ TEST(ReportHtml, InlinesViewerAndGlbAndDrawsTheOverlay) {
   a.outlines = {"10,10 190,10 100,290"};
   a.overlay = true;
   const std::string h = gg::report_html(sample_report(), a);
-  ASSERT_FALSE(gg::web_viewer_bundle().empty()) << "the build has no web viewer (web/node_modules missing)";
+  ASSERT_FALSE(gg::web_viewer_bundle().empty()) << "the build has no web viewer (node_modules missing: make deps)";
   EXPECT_NE(h.find("GarmentViewer"), std::string::npos);
   EXPECT_NE(h.find(gg::base64_encode(a.glb)), std::string::npos);
   EXPECT_EQ(h.find("src=\"http"), std::string::npos);  // nothing from the network

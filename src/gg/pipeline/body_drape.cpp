@@ -1,5 +1,6 @@
 #include "gg/pipeline/body_drape.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gg/body/fit_job.h"
@@ -41,6 +42,9 @@ nlohmann::json fit_and_drape(const TriMesh& flat_garment, const fs::path& dir, c
   sim::DrapeOptions dop;
   dop.frames = o.frames;
   dop.fps = o.fps;
+  // A short drape (the studio's) keeps half of its frames for gravity: the body grows back over
+  // at most the other half (120 frames: the dressing's own 24).
+  dop.dressing.frames = std::min(dop.dressing.frames, std::max(1, o.frames / 2));
   Progress progress("drape", o.frames);
   nlohmann::json frames = nlohmann::json::array();
   const sim::DrapeResult dr = sim::drape(G, w.F, body.V * mpu, body.F, {}, dop, [&](int f, const sim::FrameStats& st) {

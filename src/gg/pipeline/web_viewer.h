@@ -7,7 +7,7 @@
 namespace gg {
 
 // The bundle's JavaScript (an IIFE that sets window.GarmentViewer, see web/viewer/viewer.js); empty
-// when the build had no web/node_modules (configure warns).
+// when the build had no node_modules (configure warns; make deps installs it).
 std::string_view web_viewer_bundle();
 
 }  // namespace gg
