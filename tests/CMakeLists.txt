@@ -65,7 +65,8 @@ endif()
 add_test(NAME studio_browser
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/serve/studio_browser.mjs $<TARGET_FILE:garmentgen>
           ${PROJECT_SOURCE_DIR}/tools ${CMAKE_BINARY_DIR}/web/studio ${CMAKE_BINARY_DIR}/studio-browser-out)
-set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 300)
+# Alone: it measures the frame rate the page receives, which other tests on the same cores would take.
+set_tests_properties(studio_browser PROPERTIES LABELS "serve;browser" TIMEOUT 300 RUN_SERIAL ON)
 # Blender imports generate's OBJ and GLB as a user would (tools/blender_import_check.py); Blender
 # is in the Makefile's DEB_PACKAGES, and the test is only defined where it is installed.
 find_program(GG_BLENDER blender)
