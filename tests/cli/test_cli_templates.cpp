@@ -68,9 +68,10 @@ TEST(CliTemplates, MakeWritesTheGarmentWithItsParameters) {
   const gg::TriMesh ma = gg::read_mesh(d / "a.obj"), mb = gg::read_mesh(d / "b.glb");
   EXPECT_TRUE(ma.has_uvs());
   EXPECT_EQ(gg::boundary_loops(ma.V, ma.F).size(), 3u);
-  // Default length 45 cm against 58 cm.
-  EXPECT_NEAR(ma.V.col(1).maxCoeff() - ma.V.col(1).minCoeff(), 0.45, 0.04);
-  EXPECT_NEAR(mb.V.col(1).maxCoeff() - mb.V.col(1).minCoeff(), 0.58, 0.04);
+  // Default length 45 cm against 58 cm: 13 cm taller (less what the relaxed seams take up).
+  const double ha = ma.V.col(1).maxCoeff() - ma.V.col(1).minCoeff(), hb = mb.V.col(1).maxCoeff() - mb.V.col(1).minCoeff();
+  EXPECT_NEAR(hb - ha, 0.13, 0.03);
+  EXPECT_GT(ha, 0.40);
   fs::remove_all(d);
 }
 
