@@ -135,12 +135,14 @@ TemplateStage choose_template(const GenerateOptions& o, const cv::Mat& mask) {
   TemplateStage t;
   t.name = o.template_spec;
   if (o.template_spec == "auto") {
-    const auto ranking = rank_builtin_templates(mask);
-    t.name = ranking.front().first;
+    const auto ranking = rank_library_templates(mask);
+    t.name = ranking.front().name;
     t.ranking = nlohmann::json::array();
-    for (const auto& [name, iou] : ranking) t.ranking.push_back({{"template", name}, {"silhouette_iou", iou}});
-    info("generate: template '{}' chosen (front silhouette IoU {:.3f})", t.name, ranking.front().second);
-    t.mesh = builtin_template(t.name);
+    for (const TemplateMatch& m : ranking)
+      t.ranking.push_back({{"template", m.name}, {"score", m.score}, {"parameters", m.parameters}});
+    info("generate: template '{}' chosen (shape score {:.3f}; runner-up '{}' {:.3f})", t.name, ranking[0].score,
+         ranking[1].name, ranking[1].score);
+    t.mesh = templates::make_garment(*templates::find_garment(t.name), ranking.front().parameters).mesh;
   } else {
     t.mesh = load_template(o.template_spec);
   }
@@ -220,7 +222,7 @@ DeformStage deform_garment(const GenerateOptions& o, const TriMesh& templ, const
   }
   DeformStage d;
   d.result = with_source(o.template_spec, [&] {
-    DeformResult r = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration);
+    DeformResult r = deform_to_guide(templ, guide.mesh, o.deform, fit, on_iteration, o.extra_terms);
     require_numerical_success(r);
     return r;
   });
@@ -397,7 +399,12 @@ nlohmann::json generate_report(const GenerateOptions& o, const GenerateResult& g
   if (g.mask.key_threshold > 0.0) j["mask_key_threshold_delta_e"] = g.mask.key_threshold;
   j["template"] = g.templ.name;
   if (g.templ.ranking.is_null() && !is_builtin_template(o.template_spec)) put_path(j, "template_file", o.template_spec);
-  if (!g.templ.ranking.is_null()) j["template_ranking"] = g.templ.ranking;
+  if (!g.templ.ranking.is_null()) {
+    j["template_ranking"] = g.templ.ranking;
+    const auto& r = g.templ.ranking;
+    j["template_choice"] = {{"template", r[0]["template"]}, {"score", r[0]["score"]}, {"parameters", r[0]["parameters"]},
+                            {"runner_up", r[1]["template"]}, {"runner_up_score", r[1]["score"]}};
+  }
   j["template_units"] = {{"unit", unit_name(g.template_unit.unit)},
                          {"inferred", g.template_unit.inferred},
                          {"plausible", g.template_unit.plausible}};

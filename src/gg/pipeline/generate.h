@@ -76,6 +76,8 @@ struct GenerateOptions {
   bool repack_uvs = false;
   int repack_padding = 8;
   DeformConfig deform = default_generate_config();
+  // Further deformation terms (e.g. the image-embedding loss of --embed-model), see deform_to_guide.
+  TermFactory extra_terms;
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
   int drape_frames = 120;  // with `body`: frames of the drape (24 per second)
@@ -109,7 +111,8 @@ MaskStage garment_mask(const GenerateOptions& options, const GarmentImage& image
 struct TemplateStage {
   TriMesh mesh;
   std::string name;        // the built-in name or the file as given
-  nlohmann::json ranking;  // for "auto": [{template, silhouette_iou}], best first; else null
+  // for "auto": [{template, score, parameters}] over the sewn library, best first; else null
+  nlohmann::json ranking;
 };
 TemplateStage choose_template(const GenerateOptions& options, const cv::Mat& mask);
 
