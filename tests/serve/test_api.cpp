@@ -296,7 +296,9 @@ TEST(ServeApi, GenerateJobStreamsProgressAndPersists) {
 
     r = post_job(*c, {{"image", png_bytes(200), "shirt.png", "image/png"},
                       {"template", "tshirt", "", ""},
-                      {"options", R"({"iterations": 12, "texture_size": 128, "body": "none"})", "", ""}});
+                      // Enough iterations that the deformation outlasts the stream's start: the
+                      // stream sends the job's state as it changes, not a replay of past states.
+                      {"options", R"({"iterations": 60, "texture_size": 128, "body": "none"})", "", ""}});
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 201) << r->body;
     id = json::parse(r->body)["id"];
