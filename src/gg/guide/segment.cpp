@@ -199,26 +199,52 @@ BackgroundModel fit_background(const cv::Mat& lab, int ring) {
   return m;
 }
 
-// The result of keying at work resolution: the background-likeness of every pixel and the strong
-// edges, shared by the keyed candidates.
+// What keying needs of the picture at work resolution, whatever the threshold: its colours in Lab,
+// the background model and the edges, shared by every keyed candidate.
+struct KeyingImage {
+  cv::Mat lab;            // CV_32FC3
+  BackgroundModel bg;
+  int ring = 2;           // width of the border ring the model was fitted to
+  cv::Mat edges;          // strong intensity/colour edges (Canny), dilated by one pixel
+  cv::Mat outline_edges;  // strong or faint edges: where a candidate's outline may sit
+};
+
+KeyingImage keying_image(const cv::Mat& small_bgr) {
+  KeyingImage im;
+  cv::Mat blurred, f;
+  cv::GaussianBlur(small_bgr, blurred, cv::Size(3, 3), 0.0);
+  blurred.convertTo(f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(f, im.lab, cv::COLOR_BGR2Lab);
+  im.ring = std::max(2, static_cast<int>(std::lround(0.01 * std::max(im.lab.cols, im.lab.rows))));
+  im.bg = fit_background(im.lab, im.ring);
+  // Strong edges: a garment's outline is a step, a cast shadow or a backdrop gradient a ramp.
+  cv::Mat gray;
+  cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
+  cv::Canny(gray, im.edges, 45.0, 90.0, 3, true);
+  cv::dilate(im.edges, im.edges, ellipse_kernel(3));
+  // Faint edges, on a smoother image: the outline of a garment a few shades off the background
+  // (white on white) is a step too small for the strong edges but well above the noise.
+  cv::Mat smooth, faint;
+  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 0.0);
+  cv::Canny(smooth, faint, 12.0, 24.0, 3, true);
+  cv::dilate(faint, faint, ellipse_kernel(3));
+  im.outline_edges = im.edges | faint;
+  return im;
+}
+
+// The result of keying at one threshold: the background-likeness of every pixel.
 struct KeyingMaps {
   cv::Mat bg_like;      // colour within the threshold of the background model
   cv::Mat shadow_like;  // darker than the model with the model's chroma (a cast shadow)
-  cv::Mat edges;        // strong intensity/colour edges (Canny), dilated by one pixel
-  cv::Mat outline_edges;  // strong or faint edges: where a candidate's outline may sit
   double threshold = 0.0;
 };
 
 // `threshold_scale` < 1 keys closer to the background colour (a garment of nearly the background's
 // colour), never below the border's own noise (median + 3 spreads, at least 1 Delta E).
-KeyingMaps keying_maps(const cv::Mat& small_bgr, double threshold_scale, std::vector<std::string>& warnings) {
-  cv::Mat blurred, f, lab;
-  cv::GaussianBlur(small_bgr, blurred, cv::Size(3, 3), 0.0);
-  blurred.convertTo(f, CV_32F, 1.0 / 255.0);
-  cv::cvtColor(f, lab, cv::COLOR_BGR2Lab);
-
-  const int ring = std::max(2, static_cast<int>(std::lround(0.01 * std::max(lab.cols, lab.rows))));
-  const BackgroundModel bg = fit_background(lab, ring);
+KeyingMaps keying_maps(const KeyingImage& im, double threshold_scale, std::vector<std::string>& warnings) {
+  const cv::Mat& lab = im.lab;
+  const BackgroundModel& bg = im.bg;
+  const int ring = im.ring;
   // Distance (Delta E) beyond which a pixel is not background: a floor a little above JPEG noise
   // (a light grey garment on white is Delta E 8-10 away), wider for noisy backgrounds, capped so
   // a busy border does not swallow the garment.
@@ -258,18 +284,6 @@ KeyingMaps keying_maps(const cv::Mat& small_bgr, double threshold_scale, std::ve
         "the segmentation may be wrong, consider --mask",
         100.0 * inlier_fraction));
   }
-  // Strong edges: a garment's outline is a step, a cast shadow or a backdrop gradient a ramp.
-  cv::Mat gray;
-  cv::cvtColor(blurred, gray, cv::COLOR_BGR2GRAY);
-  cv::Canny(gray, maps.edges, 45.0, 90.0, 3, true);
-  cv::dilate(maps.edges, maps.edges, ellipse_kernel(3));
-  // Faint edges, on a smoother image: the outline of a garment a few shades off the background
-  // (white on white) is a step too small for the strong edges but well above the noise.
-  cv::Mat smooth, faint;
-  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 0.0);
-  cv::Canny(smooth, faint, 12.0, 24.0, 3, true);
-  cv::dilate(faint, faint, ellipse_kernel(3));
-  maps.outline_edges = maps.edges | faint;
   return maps;
 }
 
@@ -548,23 +562,25 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
   // is repeated closer to the background colour; the viable candidate with the best score over
   // all thresholds wins (at a threshold below the garment's contrast the flood stays out of it and
   // the outline sits on the picture's faint edges; above it the flood leaks and leaves a comb).
+  const KeyingImage keyed_image = keying_image(small);
   std::vector<Candidate> candidates;
-  std::vector<KeyingMaps> levels;  // the keying each candidate came from
+  std::vector<double> thresholds;  // the keying threshold each candidate came from
   size_t best = 0;
   for (double threshold_scale : {1.0, 0.7, 0.5}) {
-    KeyingMaps level = keying_maps(small, threshold_scale, result.warnings);
+    const KeyingMaps level = keying_maps(keyed_image, threshold_scale, result.warnings);
     std::vector<Candidate> keyed;
-    keyed.push_back(make_candidate("keying", foreground_from_background(level.bg_like), level.outline_edges));
+    keyed.push_back(make_candidate("keying", foreground_from_background(level.bg_like), keyed_image.outline_edges));
     keyed.push_back(make_candidate(
         "edge-aware keying",
-        foreground_from_background((level.bg_like | level.shadow_like) & ~level.edges), level.outline_edges));
+        foreground_from_background((level.bg_like | level.shadow_like) & ~keyed_image.edges),
+        keyed_image.outline_edges));
     if (threshold_scale < 1.0) {
       for (auto& c : keyed) c.name += fmt::format(" (at {:.1f} Delta E)", level.threshold);
     }
     for (auto& c : keyed) {
       c.fraction = cv::countNonZero(c.mask) / static_cast<double>(c.mask.total());
       candidates.push_back(std::move(c));
-      levels.push_back(level);
+      thresholds.push_back(level.threshold);
     }
   }
   // A leak only ever removes garment: among viable candidates (not a remnant, not the picture's
@@ -590,8 +606,7 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
       have_viable = viable;
     }
   }
-  const KeyingMaps& maps = levels[best];
-  result.key_threshold = maps.threshold;
+  result.key_threshold = thresholds[best];
   for (const auto& c : candidates) {
     result.candidates.push_back({c.name, c.score, c.shape.compactness, c.shape.edge_support});
   }
@@ -611,7 +626,7 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
   }
   // Confidence: the colour-model refinement agrees with the keyed shape, and the outline lies on
   // edges of the picture (an outline guessed across a background-coloured stretch has none).
-  const MaskShape final_shape = measure(mask, mask, maps.edges);
+  const MaskShape final_shape = measure(mask, mask, keyed_image.edges);
   result.confidence = std::clamp(0.5 * agreement + 0.5 * final_shape.edge_support, 0.0, 1.0);
   result.mask = upsample_mask(mask, image.bgr.size());
   check_mask(image, result.mask, true, result);
