@@ -15,6 +15,7 @@
 #include "gg/models/embedding_term.h"
 #include "gg/models/image_encoder.h"
 #include "gg/models/image_pair_metric.h"
+#include "test_meshes.h"
 #include "test_temp_dir.h"
 #include "tiny_models.h"
 
@@ -53,16 +54,7 @@ RenderImage smooth_image(int size, int seed) {
   return im;
 }
 
-// A closed, slightly irregular blob and a different guide.
-TriMesh blob() {
-  TriMesh s = make_icosphere(0.8, 2);
-  for (int i = 0; i < s.V.rows(); ++i) {
-    const Eigen::RowVector3d p = s.V.row(i);
-    s.V.row(i) = p * (1.0 + 0.15 * std::sin(3 * p.x()) * std::cos(2 * p.y())) *
-                 Eigen::DiagonalMatrix<double, 3>(1.0, 1.1, 0.7);
-  }
-  return s;
-}
+using test::blob;
 
 MatX3d smooth_direction(Rng& rng, const MatX3d& V) {
   Eigen::Matrix3d A;

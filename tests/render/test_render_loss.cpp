@@ -13,6 +13,7 @@
 #include "gg/render/mesh_renderer.h"
 #include "gg/render/render_loss_2d.h"
 #include "gg/render/shading.h"
+#include "test_meshes.h"
 
 namespace gg {
 namespace {
@@ -51,16 +52,7 @@ TriMesh bumpy_sheet() {
   return g;
 }
 
-// A closed, slightly irregular blob.
-TriMesh blob() {
-  TriMesh s = make_icosphere(0.8, 2);
-  for (int i = 0; i < s.V.rows(); ++i) {
-    const Eigen::RowVector3d p = s.V.row(i);
-    s.V.row(i) = p * (1.0 + 0.15 * std::sin(3 * p.x()) * std::cos(2 * p.y())) *
-                 Eigen::DiagonalMatrix<double, 3>(1.0, 1.1, 0.7);
-  }
-  return s;
-}
+using test::blob;
 
 TEST(Shading, GradientMatchesFiniteDifferences) {
   const TriMesh m = blob();
