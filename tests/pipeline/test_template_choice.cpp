@@ -3,6 +3,7 @@
 // keyed out of their background, and the kind chosen by silhouette features.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <string>
@@ -25,17 +26,29 @@ struct Drawn {
 };
 
 // Front outlines of flat-lay product photos, right half only (mirrored about x = 0); as in a
-// photo, the back neckline shows through the front's.
+// photo, the back neckline shows through the front's. Hand-drawn here, not taken from the
+// library's patterns: sleeves hang at their own angles (long sleeves steeper than any kimono
+// sleeve of the library), a hood, a collar, thin straps, a front left open.
 std::vector<Drawn> drawings() {
+  const std::set<std::string> tee = {"t-shirt", "polo-shirt"}, longsleeve = {"long-sleeve-shirt", "open-jacket"};
   return {
       {"tank top", {"tank"}, {{0, 6}, {8, 0}, {13, 0}, {15, 12}, {22, 20}, {23, 64}, {0, 65}}},
-      {"t-shirt", {"t-shirt", "polo-shirt"}, {{0, 3}, {9, 0}, {21, 3}, {41, 18}, {34, 31}, {25, 24}, {26, 70}, {0, 70}}},
-      {"long sleeve", {"long-sleeve-shirt", "open-jacket"},
-       {{0, 3}, {9, 0}, {21, 3}, {31, 25}, {40, 52}, {33, 56}, {25, 30}, {25, 72}, {0, 72}}},
+      {"racer tank", {"tank"}, {{0, 9}, {6, 0}, {10, 0}, {11, 9}, {19, 21}, {21, 44}, {22, 62}, {0, 63}}},
+      {"t-shirt", tee, {{0, 3}, {9, 0}, {21, 3}, {41, 18}, {34, 31}, {25, 24}, {26, 70}, {0, 70}}},
+      {"boxy tee", tee, {{0, 3}, {9, 0}, {23, 3}, {40, 14}, {35, 26}, {27, 20}, {28, 52}, {0, 52}}},
+      {"polo", tee, {{0, 2}, {4, 0}, {8, -1}, {11, 1}, {21, 3}, {40, 19}, {33, 31}, {25, 25}, {26, 72}, {0, 72}}},
+      {"long sleeve", longsleeve, {{0, 3}, {9, 0}, {21, 3}, {31, 25}, {40, 52}, {33, 56}, {25, 30}, {25, 72}, {0, 72}}},
       {"cardigan", {"open-jacket", "long-sleeve-shirt"},
        {{0, 3}, {9, 0}, {23, 3}, {33, 26}, {42, 58}, {35, 61}, {27, 31}, {28, 70}, {3, 70}, {0, 66}}},
+      {"open cardigan", {"open-jacket", "long-sleeve-shirt"},
+       {{0, 3}, {8, 0}, {22, 3}, {30, 24}, {37, 60}, {31, 63}, {26, 30}, {27, 74}, {6, 75}, {0, 64}}},
+      {"hoodie", longsleeve,
+       {{0, 0}, {8, 1}, {12, 8}, {11, 16}, {23, 19}, {33, 40}, {41, 73}, {34, 76}, {27, 46}, {27, 88}, {0, 88}}},
       {"slip dress", {"sleeveless-dress"}, {{0, 8}, {6, 0}, {8, 0}, {10, 10}, {17, 18}, {17, 45}, {29, 104}, {0, 107}}},
+      {"sundress", {"sleeveless-dress"}, {{0, 9}, {7, 0}, {10, 0}, {12, 12}, {19, 19}, {18, 40}, {33, 100}, {0, 102}}},
+      {"t-shirt dress", {"t-shirt-dress"}, {{0, 3}, {9, 0}, {21, 3}, {38, 16}, {33, 28}, {25, 23}, {27, 60}, {33, 96}, {0, 97}}},
       {"shorts", {"shorts"}, {{0, 0}, {22, 0}, {25, 18}, {28, 45}, {5, 47}, {0, 30}}},
+      {"denim shorts", {"shorts"}, {{0, 0}, {21, 0}, {24, 12}, {27, 31}, {7, 33}, {0, 22}}},
       {"trousers", {"pants"}, {{0, 0}, {22, 0}, {25, 18}, {22, 100}, {8, 100}, {2, 32}, {0, 29}}},
       {"pencil skirt", {"straight-skirt"}, {{0, 0}, {19, 0}, {25, 18}, {24, 60}, {0, 60}}},
       {"a-line skirt", {"a-line-skirt"}, {{0, 0}, {18, 0}, {28, 30}, {40, 66}, {20, 70}, {0, 71}}},
@@ -43,9 +56,14 @@ std::vector<Drawn> drawings() {
   };
 }
 
-// The drawing with its proportions jittered, framed with random margins in an image of random
-// aspect, in random colours on a plain light background.
-cv::Mat draw(const Drawn& d, std::mt19937& rng) {
+struct Framing {
+  bool shadow = false;  // a soft drop shadow to the lower right, as under a studio light
+  double tilt_deg = 0;  // the garment laid slightly askew
+};
+
+// The drawing with its proportions jittered, framed with random margins (so off-centre) in an
+// image of random aspect, in random colours on a plain light background.
+cv::Mat draw(const Drawn& d, std::mt19937& rng, const Framing& framing = {}) {
   std::uniform_real_distribution<double> u(0, 1);
   const double sx = 0.9 + 0.2 * u(rng), sy = 0.9 + 0.2 * u(rng);
   std::vector<Pt> right;
@@ -53,6 +71,8 @@ cv::Mat draw(const Drawn& d, std::mt19937& rng) {
   right.front().x = right.back().x = 0;
   std::vector<Pt> outline = right;
   for (auto it = right.rbegin() + 1; it + 1 != right.rend(); ++it) outline.emplace_back(-it->x, it->y);
+  const double t = framing.tilt_deg * CV_PI / 180;
+  for (Pt& p : outline) p = Pt(std::cos(t) * p.x - std::sin(t) * p.y, std::sin(t) * p.x + std::cos(t) * p.y);
   cv::Rect2d box = cv::boundingRect(std::vector<cv::Point2f>(outline.begin(), outline.end()));
   const int height = 240 + static_cast<int>(80 * u(rng));
   const double aspect = 0.6 + 1.0 * u(rng);  // image width / height
@@ -66,6 +86,18 @@ cv::Mat draw(const Drawn& d, std::mt19937& rng) {
   cv::Mat img(height, width, CV_8UC3, bg);
   std::vector<cv::Point> poly;
   for (const Pt& p : outline) poly.emplace_back(int(ox + s * (p.x - box.x)), int(oy + s * (p.y - box.y)));
+  if (framing.shadow) {
+    // Darker than the background by up to a quarter, blurred; its core is dark enough to be
+    // keyed in with the garment along the lower right edges.
+    cv::Mat shade(height, width, CV_32F, cv::Scalar(0));
+    std::vector<cv::Point> moved;
+    const int dx = std::max(2, width / 60), dy = std::max(2, height / 50);
+    for (const cv::Point& p : poly) moved.emplace_back(p.x + dx, p.y + dy);
+    cv::fillPoly(shade, std::vector<std::vector<cv::Point>>{moved}, cv::Scalar(0.25));
+    cv::GaussianBlur(shade, shade, cv::Size(0, 0), std::max(1.5, height / 120.0));
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) img.at<cv::Vec3b>(y, x) *= 1.0 - shade.at<float>(y, x);
+  }
   cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, fg, cv::LINE_AA);
   return img;
 }
@@ -85,24 +117,36 @@ TEST(TemplateChoice, FeaturesSurviveFraming) {
   // The same drawing framed two ways has nearly the same features; a different kind does not.
   std::mt19937 a(1), b(2), c(3);
   const auto d = drawings();
-  const auto fa = gg::silhouette_features(segmented(draw(d[1], a)));
-  const auto fb = gg::silhouette_features(segmented(draw(d[1], b)));
-  const auto fc = gg::silhouette_features(segmented(draw(d[6], c)));
+  const auto find = [&](const std::string& kind) {
+    return *std::find_if(d.begin(), d.end(), [&](const Drawn& x) { return x.kind == kind; });
+  };
+  const auto fa = gg::silhouette_features(segmented(draw(find("t-shirt"), a)));
+  const auto fb = gg::silhouette_features(segmented(draw(find("t-shirt"), b)));
+  const auto fc = gg::silhouette_features(segmented(draw(find("trousers"), c)));
   EXPECT_LT(gg::feature_distance(fa, fb), 0.5 * gg::feature_distance(fa, fc));
   EXPECT_GT(fa.symmetry, 0.9);
   EXPECT_EQ(fa.leg_gap, 0.0);
   EXPECT_GT(fc.leg_gap, 0.5);  // trousers: the legs part over most of the height
+  EXPECT_GT(fa.sleeve_reach, 0.2);  // short sleeves apart from the body down to the armpits
+  EXPECT_LT(fa.sleeve_reach, 0.5);
+  EXPECT_EQ(fc.sleeve_reach, 0.0);
+  const auto fl = gg::silhouette_features(segmented(draw(find("long sleeve"), a)));
+  EXPECT_GT(fl.sleeve_reach, 0.6);  // long sleeves hang to near the hem
 }
 
-// Known shortfall: the issue asks for 9 in 10; this reaches 26 of 30 (short- and long-sleeve tops
-// drawn plainly are close to the t-shirt dress at its shortest), so the bar here is 25 of 30.
-TEST(TemplateChoice, PicksTheRightKindForMostDrawnGarments) {
+// The issue's bar: the right kind for at least 9 in 10 of the drawn garments, over three rounds of
+// random proportions and framing (the second round with drop shadows, the third laid askew).
+TEST(TemplateChoice, PicksTheRightKindForNineInTenDrawnGarments) {
   std::mt19937 rng(2024);
   int right = 0, total = 0;
   std::string misses;
   for (int round = 0; round < 3; ++round)
     for (const Drawn& d : drawings()) {
-      const auto ranking = gg::rank_library_templates(segmented(draw(d, rng)));
+      Framing framing;
+      framing.shadow = round == 1;
+      if (round == 2) framing.tilt_deg = std::uniform_real_distribution<double>(-4, 4)(rng);
+      const cv::Mat picture = segmented(draw(d, rng, framing));
+      const auto ranking = gg::rank_library_templates(picture);
       ASSERT_GE(ranking.size(), 12u);
       EXPECT_GT(ranking[0].score, 0.0);
       EXPECT_LE(ranking[0].score, 1.0);
@@ -111,11 +155,12 @@ TEST(TemplateChoice, PicksTheRightKindForMostDrawnGarments) {
       if (d.accepted.count(ranking[0].name)) {
         ++right;
       } else {
-        misses += d.kind + " -> " + ranking[0].name + " (" + std::to_string(ranking[0].score) + ", then " +
-                  ranking[1].name + " " + std::to_string(ranking[1].score) + "); ";
+        misses += d.kind + " (round " + std::to_string(round) + ") -> " + ranking[0].name + " (" +
+                  std::to_string(ranking[0].score) + ", then " + ranking[1].name + " " + std::to_string(ranking[1].score) + "); ";
       }
     }
-  EXPECT_GE(right, (5 * total) / 6) << right << " of " << total << " right; " << misses;
+  EXPECT_GE(total, 40);
+  EXPECT_GE(10 * right, 9 * total) << right << " of " << total << " right; " << misses;
   std::printf("template choice: %d of %d right; %s\n", right, total, misses.c_str());
 }
 
@@ -129,6 +174,18 @@ TEST(TemplateChoice, FitsProportionsFromTheSilhouette) {
   ASSERT_EQ(a[0].name, "shorts");
   ASSERT_EQ(b[0].name, "shorts");
   EXPECT_LT(a[0].parameters.at("length") + 5, b[0].parameters.at("length"));
+}
+
+TEST(TemplateChoice, UprightUndoesATilt) {
+  // A tilted drawing turned upright recovers most of the straight one's symmetry (the rest is
+  // lost to resampling and the one-degree steps).
+  std::mt19937 a(5), b(5);
+  const auto d = drawings();
+  const cv::Mat straight = segmented(draw(d[2], a)), tilted = segmented(draw(d[2], b, {false, 5.0}));
+  const auto fs = gg::silhouette_features(straight), ft = gg::silhouette_features(tilted);
+  const auto fu = gg::silhouette_features(gg::upright_silhouette(tilted));
+  EXPECT_LT(ft.symmetry, fs.symmetry - 0.03);
+  EXPECT_GT(fu.symmetry - ft.symmetry, 0.6 * (fs.symmetry - ft.symmetry)) << ft.symmetry << " " << fu.symmetry << " " << fs.symmetry;
 }
 
 TEST(TemplateChoice, PatternFrontMaskKeepsTheGarmentsAspect) {

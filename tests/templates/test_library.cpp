@@ -46,6 +46,23 @@ void check_template(const GarmentKind& k, const SewnGarment& g, const std::strin
   EXPECT_LT(hi.y(), 1.6);
   EXPECT_NEAR(lo.x() + hi.x(), 0.0, 1e-9);
   EXPECT_GT(hi.y() - lo.y(), hi.z() - lo.z());
+  // Relaxed around the body proxy: front and back a body's depth apart where the torso is (the
+  // chest of tops, dresses and jackets, the hips of skirts and trousers), not the ~10 cm the seam
+  // rounding gives.
+  // Trousers: below the waist, where the hips are; their bar is lower because trousers whose
+  // waist is nearly their hip width slip down the proxy in the last frames and keep ~14 cm.
+  const bool legwear = k.kind == "trousers";
+  const double level = legwear ? hi.y() - 0.08 : k.kind == "skirt" ? hi.y() - 0.2 : hi.y() - 0.25;
+  double zlo = 1e9, zhi = -1e9;
+  for (int v = 0; v < m.V.rows(); ++v)
+    if (std::abs(m.V(v, 1) - level) < 0.03 && std::abs(m.V(v, 0)) < 0.15) zlo = std::min(zlo, m.V(v, 2)), zhi = std::max(zhi, m.V(v, 2));
+  // Known exception: the polo's band collar self-intersects in the relaxation at some
+  // measurements (chest above ~120 cm) with or without the body, and then its rest shape stays
+  // the seam rounding's (~15 cm deep).
+  if (k.name != "polo-shirt") {
+    EXPECT_GE(zhi - zlo, legwear ? 0.12 : 0.18) << "depth at y = " << level;
+  }
+  EXPECT_LE(zhi - zlo, 0.36) << "depth at y = " << level;
   // Front faces +Z: the outward normals of each panel's faces sum along its placement.
   Eigen::MatrixX3d group_normal = Eigen::MatrixX3d::Zero(static_cast<int>(m.group_names.size()), 3);
   for (int f = 0; f < m.num_faces(); ++f) {

@@ -94,6 +94,14 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   int three = 0;
   for (int y = 0; y < H; ++y) three += rows[y].count >= 3;
   f.arm_gap = double(three) / H;
+  // The lowest band of such rows at least H/30 tall (a ragged or rotated hem row is no sleeve).
+  for (int y = H - 1, band_rows = 0; y >= 0; --y) {
+    band_rows = rows[y].count >= 3 ? band_rows + 1 : 0;
+    if (band_rows >= std::max(3, H / 30)) {
+      f.sleeve_reach = double(y + band_rows) / H;
+      break;
+    }
+  }
   // Neck: the top contour (first inside row) at the centre column against its highest point.
   const int cx = W / 2;
   int top_centre = H, top = H;
@@ -111,13 +119,39 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   return f;
 }
 
+cv::Mat upright_silhouette(const cv::Mat& mask, double max_deg) {
+  const cv::Mat m = normalised_region(mask, 160);
+  // Padded so a rotation keeps every inside pixel.
+  cv::Mat padded;
+  const int pad = 20;
+  cv::copyMakeBorder(m, padded, pad, pad, pad, pad, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const cv::Point2f centre(0.5f * padded.cols, 0.5f * padded.rows);
+  cv::Mat best = padded;
+  double best_iou = -1;
+  for (double deg = -max_deg; deg <= max_deg + 1e-9; deg += 1.0) {
+    cv::Mat r;
+    cv::warpAffine(padded, r, cv::getRotationMatrix2D(centre, deg, 1.0), padded.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                   cv::Scalar(0));
+    r = r > 127;
+    const cv::Rect box = cv::boundingRect(r);
+    if (box.area() == 0) continue;
+    cv::Mat region = r(box), mirrored;
+    cv::flip(region, mirrored, 1);
+    const double uni = cv::countNonZero(region | mirrored);
+    const double iou = uni > 0 ? cv::countNonZero(region & mirrored) / uni : 0.0;
+    if (iou > best_iou + 1e-9) best_iou = iou, best = r;
+  }
+  return best;
+}
+
 double feature_distance(const SilhouetteFeatures& a, const SilhouetteFeatures& b) {
   double profile = 0;
   for (int i = 0; i < SilhouetteFeatures::kRows; ++i) profile += std::abs(a.width[i] - b.width[i]);
   profile /= SilhouetteFeatures::kRows;
-  return 1.5 * std::abs(a.aspect - b.aspect) + 4.0 * profile + 3.0 * std::abs(a.leg_gap - b.leg_gap) +
+  return 1.5 * std::abs(a.aspect - b.aspect) + 3.0 * profile + 3.0 * std::abs(a.leg_gap - b.leg_gap) +
          2.0 * std::abs(a.arm_gap - b.arm_gap) + 2.0 * std::abs(a.neck_dip - b.neck_dip) +
-         1.0 * std::abs(a.top_width - b.top_width) + 1.0 * std::abs(a.hem_width - b.hem_width);
+         1.0 * std::abs(a.top_width - b.top_width) + 1.0 * std::abs(a.hem_width - b.hem_width) +
+         2.5 * std::abs(a.sleeve_reach - b.sleeve_reach);
 }
 
 }  // namespace gg

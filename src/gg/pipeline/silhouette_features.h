@@ -20,11 +20,19 @@ struct SilhouetteFeatures {
   double top_width = 0;  // mean extent of the top 5% of rows / max extent (waist, neck and shoulders)
   double hem_width = 0;  // mean extent of the bottom 5% of rows / max extent
   double symmetry = 0;   // IoU of the silhouette with its mirror image about its bounding box centre
+  // How far down the sleeves reach: the lowest row crossed three or more times (a sleeve apart
+  // from the body on either side) / height, 0 without such rows. Long sleeves hang to the hem,
+  // a T-shirt's stop in the top third, a dress's in its top fifth.
+  double sleeve_reach = 0;
 };
 
 // Features of the largest connected region of `mask` (8-bit, > 127 inside). Throws
 // InvalidInputError when the mask is empty.
 SilhouetteFeatures silhouette_features(const cv::Mat& mask);
+
+// The mask turned upright: the rotation within +-max_deg (1 degree steps) about the largest
+// region's centre that makes it most mirror-symmetric (a garment laid slightly askew), 255 inside.
+cv::Mat upright_silhouette(const cv::Mat& mask, double max_deg = 6.0);
 
 // Weighted L1 distance between two feature sets (0: same shape). Symmetry is not compared (every
 // template is symmetric); it tells how far an image's silhouette can be trusted.

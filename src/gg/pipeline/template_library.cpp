@@ -73,13 +73,30 @@ cv::Mat pattern_front_mask(const templates::Pattern& pattern, int height) {
 }
 
 std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
-  const SilhouetteFeatures target = silhouette_features(mask);
+  const SilhouetteFeatures target = silhouette_features(upright_silhouette(mask));
   std::vector<TemplateMatch> ranking;
-  static const char* const kFitted[] = {"length", "sleeve_length", "chest", "hem", "width", "leg_opening", "sleeve_angle"};
+  constexpr double kAtLimit = 0.03, kPrior = 0.12;
+  static const char* const kFitted[] = {"length", "sleeve_length", "chest", "hem", "width", "leg_opening", "sleeve_angle", "strap"};
   for (const templates::GarmentKind& kind : templates::garment_library()) {
     templates::ParameterValues v = templates::resolve_parameters(kind, {});
+    // The simplest explanation first: a fit that needs measurements far from the garment's
+    // defaults (a T-shirt dress at its shortest and widest for a T-shirt, a sleeveless dress for
+    // a tank top) pays kPrior per full range of distance from them, and kAtLimit for each one at
+    // an end of its range.
+    const auto prior = [&](const templates::ParameterValues& values) {
+      double c = 0;
+      for (const char* name : kFitted) {
+        const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(),
+                                     [&](const templates::GarmentParameter& p) { return p.name == name; });
+        if (it == kind.parameters.end()) continue;
+        const double x = values.at(name);
+        c += kPrior * std::abs(x - it->value) / (it->max - it->min);
+        if (x <= it->min || x >= it->max) c += kAtLimit;
+      }
+      return c;
+    };
     const auto distance = [&](const templates::ParameterValues& values) {
-      return feature_distance(target, silhouette_features(pattern_front_mask(kind.make(values))));
+      return feature_distance(target, silhouette_features(pattern_front_mask(kind.make(values)))) + prior(values);
     };
     double best = distance(v);
     for (int pass = 0; pass < 2; ++pass)

@@ -185,6 +185,29 @@ BodySdf::BodySdf(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3
   fill(origin_, h_, dims_, values_, &coarse);
 }
 
+BodySdf BodySdf::from_field(const std::function<double(const Eigen::Vector3d&)>& field,
+                            const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                            const BodySdfOptions& options) {
+  if (!(options.cell > 0)) throw InvalidInputError("body distance grid: cell size must be > 0");
+  if (!((hi - lo).array() > 0).all() || !lo.allFinite() || !hi.allFinite())
+    throw InvalidInputError("body distance grid: the box is empty");
+  BodySdf s;
+  s.h_ = options.cell;
+  while (((hi - lo) / s.h_).array().ceil().prod() > 16e6) s.h_ *= 2;
+  s.origin_ = lo - Vec3::Constant(options.padding_cells * s.h_);
+  for (int k = 0; k < 3; ++k)
+    s.dims_(k) = static_cast<int>(std::ceil((hi(k) - lo(k)) / s.h_)) + 2 * options.padding_cells + 1;
+  s.values_.assign(static_cast<std::size_t>(s.dims_.prod()), 0.f);
+  parallel_for(static_cast<std::size_t>(s.dims_(1)) * s.dims_(2), [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      const int y = static_cast<int>(r % s.dims_(1)), z = static_cast<int>(r / s.dims_(1));
+      for (int x = 0; x < s.dims_(0); ++x)
+        s.values_[r * s.dims_(0) + x] = static_cast<float>(field(s.origin_ + s.h_ * Vec3(x, y, z)));
+    }
+  });
+  return s;
+}
+
 double BodySdf::distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const {
   if (values_.empty()) {
     if (grad) grad->setZero();

@@ -4,6 +4,7 @@
 // closed, consistently oriented meshes).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,6 +27,13 @@ class BodySdf {
   // V: #V by 3 body positions (m), F: #F by 3 triangles (outward normals).
   BodySdf(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
           const BodySdfOptions& options = {});
+
+  // A body given by a signed distance function instead of a mesh (field(p): m, negative inside;
+  // about the Euclidean distance near the surface), sampled at `cell` over the box [lo, hi]
+  // grown by options.padding_cells cells. Throws InvalidInputError for an empty box or cell <= 0.
+  static BodySdf from_field(const std::function<double(const Eigen::Vector3d&)>& field,
+                            const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                            const BodySdfOptions& options = {});
 
   bool empty() const { return values_.empty(); }
   // Signed distance (m, negative inside) at p; outside the grid the distance to the grid box is

@@ -170,6 +170,8 @@ void ClothSolver::set_body(const MatX3d& V, const MatX3i& F) {
   impl_->body = BodySdf(V, F, o);
 }
 
+void ClothSolver::set_body_sdf(BodySdf sdf) { impl_->body = std::move(sdf); }
+
 namespace {
 void check_inset(double inset) {
   if (!(inset >= 0) || !std::isfinite(inset)) {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "gg/mesh/tri_mesh.h"
+#include "gg/sim/body_sdf.h"
 
 namespace gg::sim {
 
@@ -63,6 +64,9 @@ class ClothSolver {
   ClothSolver& operator=(ClothSolver&&) noexcept;
 
   void set_body(const MatX3d& V, const MatX3i& F);  // static collider, metres
+  // A static collider given by its sampled signed distance (e.g. BodySdf::from_field of an
+  // implicit body-sized proxy) instead of a mesh.
+  void set_body_sdf(BodySdf sdf);
   // Collisions use the body eroded by `inset` metres (its signed distance plus inset: the surface
   // moved inward along the distance gradient, thin parts such as arms shrinking toward their
   // axes); 0 is the body itself. Statistics (measure, body_distance) still use the true body.

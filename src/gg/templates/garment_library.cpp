@@ -188,6 +188,45 @@ Pattern make_slip_dress(const ParameterValues& v) {
   return make_top("sleeveless-dress", top_from(v, t));
 }
 
+double clamp_shape(double v, double lo, double hi) { return std::clamp(v, lo, hi); }
+
+// A top's body: the torso sized to its chest (less the ease) and shoulders, anchored below the
+// neck points, its arms along the sleeves (the sleeve's centre line from inside the armhole to
+// just short of the cuff, 80% of the sleeve tube's radius, at most an adult's arm).
+BodyProxy top_proxy(const Top& t) {
+  BodyProxy b;
+  const double chest = clamp_shape(t.chest / 100 - 0.06, 0.70, 1.40);
+  b.shape.chest_girth = chest;
+  b.shape.waist_girth = clamp_shape(chest * 0.80 / 0.96, 0.55, 1.40);
+  double hip = chest * 0.98 / 0.96;
+  if (t.hem > 0) hip = std::min(hip, t.hem / 100 - 0.06);
+  b.shape.hip_girth = clamp_shape(hip, 0.75, 1.45);
+  b.shape.shoulder_width = clamp_shape(t.sleeves ? t.shoulder / 100 - 0.07 : 0.38 * chest / 0.96, 0.28, 0.52);
+  const double H = t.length;
+  b.anchor = BodyProxy::Anchor::kNeck;
+  b.anchor_y = H - 7.5;
+  b.top_y = H - 5.5;
+  if (!t.sleeves) return b;
+  const double a = t.sleeve_angle * std::numbers::pi / 180;
+  const P2 S(t.shoulder / 2, H - 4), A(t.chest / 4 + 1.5, H - t.armhole), d(std::cos(a), -std::sin(a)),
+      nd(-std::sin(a), -std::cos(a));
+  const P2 q = A - S;
+  const double width = std::abs(q.x() * d.y() - q.y() * d.x());
+  const double cw = std::min(t.sleeve_opening / 2, 0.9 * width);
+  const P2 root = S + 0.5 * width * nd - 4.0 * d, end = S + t.sleeve_length * d + 0.5 * cw * nd - 1.5 * d;
+  const double ra = std::min(4.7, 0.7 * width / std::numbers::pi), rb = std::min(4.0, 0.7 * cw / std::numbers::pi);
+  for (const double sx : {1.0, -1.0})
+    b.limbs.push_back({Eigen::Vector3d(sx * root.x(), root.y(), 0), Eigen::Vector3d(sx * end.x(), end.y(), 0), ra, rb});
+  return b;
+}
+
+BodyProxy proxy_of_top(const ParameterValues& v) { return top_proxy(top_from(v, {})); }
+BodyProxy proxy_of_sleeveless(const ParameterValues& v) {
+  Top t;
+  t.sleeves = false;
+  return top_proxy(top_from(v, t));
+}
+
 Pattern make_jacket(const ParameterValues& v) {
   Top t = top_from(v, {});
   Pattern pat;
@@ -242,6 +281,28 @@ Pattern make_skirt(const std::string& name, const ParameterValues& v, bool aline
   return pat;
 }
 
+// A skirt's body: waist and hips (less the ease) anchored just below the waistband, the hip
+// section continued down.
+BodyProxy skirt_proxy(const ParameterValues& v, bool aline) {
+  BodyProxy b;
+  const double H = v.at("length"), waist = clamp_shape(v.at("waist") / 100 - 0.04, 0.55, 1.40);
+  double hip = 0;
+  if (aline) {
+    const double xw = v.at("waist") / 4 + 1.5, xh = v.at("hem") / 4, t = std::min(1.0, 18.0 / H);
+    hip = std::min(1.22 * waist, 4 * (xw + (xh - xw) * t) / 100 - 0.06);
+  } else {
+    hip = v.at("hip") / 100 - 0.06;
+  }
+  b.shape.waist_girth = waist;
+  b.shape.hip_girth = clamp_shape(std::max(hip, waist), 0.75, 1.45);
+  b.anchor = BodyProxy::Anchor::kWaist;
+  b.anchor_y = H - 2;
+  b.top_y = H + 2;
+  return b;
+}
+BodyProxy proxy_of_straight_skirt(const ParameterValues& v) { return skirt_proxy(v, false); }
+BodyProxy proxy_of_aline_skirt(const ParameterValues& v) { return skirt_proxy(v, true); }
+
 Pattern make_straight_skirt(const ParameterValues& v) { return make_skirt("straight-skirt", v, false); }
 Pattern make_aline_skirt(const ParameterValues& v) { return make_skirt("a-line-skirt", v, true); }
 
@@ -264,6 +325,29 @@ Pattern make_legwear(const std::string& name, const ParameterValues& v) {
   return pat;
 }
 
+// Trousers' body: waist and hips, the torso cut just above the crotch, and a leg along each
+// trouser leg from the crotch to just above the hem (80% of the leg tube's radius, at most an
+// adult's thigh and calf).
+BodyProxy legwear_proxy(const ParameterValues& v) {
+  BodyProxy b;
+  const double H = v.at("length"), cy = H - v.at("rise"), g = 4, g2 = 2.5;
+  const double xhip = v.at("hip") / 4 + 2, xh = g + v.at("leg_opening") / 2, hd = std::min(18.0, 0.45 * H);
+  const double waist = clamp_shape(v.at("waist") / 100 - 0.04, 0.55, 1.40);
+  b.shape.waist_girth = waist;
+  // Hips wider than the waist (up to the trousers' own hip less 2 cm), so the trousers rest on them.
+  b.shape.hip_girth = clamp_shape(std::min(std::max(waist + 0.1, v.at("hip") / 100 - 0.06), v.at("hip") / 100 + 0.06), 0.75, 1.45);
+  b.anchor = BodyProxy::Anchor::kWaist;
+  b.anchor_y = H - 2;
+  b.top_y = H + 2;
+  b.cut_below = true;
+  b.bottom_y = cy + 4;
+  const double xo = xh + (xhip - xh) * std::clamp(cy / (H - hd), 0.0, 1.0);  // outseam at the crotch
+  const double ra = std::min(8.5, 0.8 * (xo - g2) / std::numbers::pi), rb = std::min(6.0, 0.8 * (xh - g) / std::numbers::pi);
+  for (const double sx : {1.0, -1.0})
+    b.limbs.push_back({Eigen::Vector3d(sx * 0.5 * (g2 + xo), cy + 5, 0), Eigen::Vector3d(sx * 0.5 * (g + xh), 1.5, 0), ra, rb});
+  return b;
+}
+
 Pattern make_pants(const ParameterValues& v) { return make_legwear("pants", v); }
 Pattern make_shorts(const ParameterValues& v) { return make_legwear("shorts", v); }
 
@@ -278,6 +362,15 @@ Pattern make_poncho(const ParameterValues& v) {
   pat.panels.push_back(mirrored_panel(symmetric_panel("back", &hem, chain, neck_edge(nw, H, 3)), "back"));
   stitch_sides(pat, "front", "back", {"shoulder"});
   return pat;
+}
+
+// A poncho's body: shoulders and torso of the default adult below the neck opening.
+BodyProxy poncho_proxy(const ParameterValues& v) {
+  BodyProxy b;
+  b.anchor = BodyProxy::Anchor::kNeck;
+  b.anchor_y = v.at("length") - 6;
+  b.top_y = v.at("length") - 4;
+  return b;
 }
 
 using GP = GarmentParameter;
@@ -295,19 +388,19 @@ std::vector<GarmentKind> build_library() {
                   {"sleeve_opening", 32, 26, 38, "cuff circumference"},
                   {"sleeve_angle", 25, 15, 40, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 9, 5, 14, "front neck depth"}},
-                 top_rest, make_tshirt});
+                 top_rest, make_tshirt, proxy_of_top});
   lib.push_back({"long-sleeve-shirt", "top", "long-sleeve shirt", 4,
                  {kChest, {"length", 72, 55, 85, "neck point to hem"}, kShoulder, kArmhole,
                   {"sleeve_length", 60, 45, 64, "along the sleeve top from the shoulder point"},
                   {"sleeve_opening", 24, 20, 30, "cuff circumference"},
                   {"sleeve_angle", 40, 34, 44, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 8, 5, 14, "front neck depth"}},
-                 top_rest, make_long_sleeve});
+                 top_rest, make_long_sleeve, proxy_of_top});
   lib.push_back({"tank", "top", "tank top (sleeveless, straps)", 4,
                  {{"chest", 96, 84, 124, "chest circumference (ease is added)"},
                   {"length", 66, 55, 80, "strap top to hem"}, {"armhole", 22, 18, 26, "armhole depth"},
                   {"strap", 6, 3, 8, "strap width"}, kNeckWidth, {"neck_depth", 12, 6, 18, "front neck depth"}},
-                 top_rest, make_tank});
+                 top_rest, make_tank, proxy_of_sleeveless});
   lib.push_back({"polo-shirt", "top", "collared shirt (band collar), short sleeves", 4,
                  {kChest, {"length", 72, 55, 85, "neck point to hem"}, kShoulder, kArmhole,
                   {"sleeve_length", 22, 10, 32, "along the sleeve top from the shoulder point"},
@@ -315,43 +408,43 @@ std::vector<GarmentKind> build_library() {
                   {"sleeve_angle", 25, 15, 40, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 7, 5, 12, "front neck depth"},
                   {"collar_height", 4.5, 4, 7, "height of the band collar"}},
-                 top_rest, make_polo});
+                 top_rest, make_polo, proxy_of_top});
   lib.push_back({"t-shirt-dress", "dress", "short-sleeve dress, flared", 4,
                  {kChest, {"length", 95, 80, 115, "neck point to hem"}, kShoulder, kArmhole,
                   {"sleeve_length", 18, 10, 32, "along the sleeve top from the shoulder point"},
                   {"sleeve_opening", 32, 26, 38, "cuff circumference"},
                   {"sleeve_angle", 25, 15, 40, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"neck_depth", 9, 5, 14, "front neck depth"}, {"hem", 130, 100, 170, "hem circumference"}},
-                 top_rest, make_tshirt_dress});
+                 top_rest, make_tshirt_dress, proxy_of_top});
   lib.push_back({"sleeveless-dress", "dress", "sleeveless (slip) dress with thin straps", 4,
                  {{"chest", 92, 84, 124, "chest circumference (ease is added)"},
                   {"length", 105, 85, 125, "strap top to hem"}, {"armhole", 21, 18, 26, "armhole depth"},
                   {"strap", 3, 2, 6, "strap width"}, kNeckWidth, {"neck_depth", 14, 6, 18, "front neck depth"},
                   {"hem", 130, 100, 180, "hem circumference"}},
-                 top_rest, make_slip_dress});
+                 top_rest, make_slip_dress, proxy_of_sleeveless});
   lib.push_back({"straight-skirt", "skirt", "straight (pencil) skirt", 2,
                  {{"waist", 72, 60, 100, "waist circumference"}, {"hip", 100, 84, 124, "hip circumference"},
                   {"length", 60, 40, 80, "waist to hem"}},
-                 skirt_rest, make_straight_skirt});
+                 skirt_rest, make_straight_skirt, proxy_of_straight_skirt});
   lib.push_back({"a-line-skirt", "skirt", "A-line skirt", 2,
                  {{"waist", 72, 60, 100, "waist circumference"}, {"length", 60, 40, 90, "waist to hem"},
                   {"hem", 180, 130, 260, "hem circumference"}},
-                 skirt_rest, make_aline_skirt});
+                 skirt_rest, make_aline_skirt, proxy_of_aline_skirt});
   lib.push_back({"pants", "trousers", "long trousers", 3,
                  {{"waist", 80, 64, 110, "waist circumference"}, {"hip", 100, 84, 124, "hip circumference"},
                   {"length", 102, 85, 115, "waist to hem"}, {"rise", 28, 22, 34, "waist to crotch"},
                   {"leg_opening", 40, 30, 56, "hem circumference of a leg"}},
-                 leg_rest, make_pants});
+                 leg_rest, make_pants, legwear_proxy});
   lib.push_back({"shorts", "trousers", "shorts", 3,
                  {{"waist", 80, 64, 110, "waist circumference"}, {"hip", 100, 84, 124, "hip circumference"},
                   {"length", 45, 35, 60, "waist to hem"}, {"rise", 27, 22, 30, "waist to crotch"},
                   {"leg_opening", 56, 44, 70, "hem circumference of a leg"}},
-                 leg_rest, make_shorts});
+                 leg_rest, make_shorts, legwear_proxy});
   lib.push_back({"poncho", "poncho", "poncho (open sides)", 2,
                  {{"width", 120, 90, 150, "total width"}, {"length", 75, 55, 90, "shoulder to hem"},
                   {"neck_width", 26, 20, 32, "neck opening width"}, {"neck_depth", 10, 6, 14, "front neck depth"},
                   {"shoulder_drop", 10, 4, 16, "drop from neck to the panel's side"}},
-                 poncho_rest, make_poncho});
+                 poncho_rest, make_poncho, poncho_proxy});
   lib.push_back({"open-jacket", "jacket", "open-front jacket (cardigan), long sleeves", 3,
                  {{"chest", 104, 84, 130, "chest circumference (ease is added)"},
                   {"length", 68, 55, 85, "neck point to hem"}, {"shoulder", 46, 38, 50, "shoulder width"},
@@ -360,7 +453,7 @@ std::vector<GarmentKind> build_library() {
                   {"sleeve_opening", 28, 22, 34, "cuff circumference"},
                   {"sleeve_angle", 40, 34, 44, "sleeve below horizontal (degrees)"}, kNeckWidth,
                   {"lapel_depth", 24, 10, 35, "depth of the V where the fronts part"}},
-                 top_rest, make_jacket});
+                 top_rest, make_jacket, proxy_of_top});
   return lib;
 }
 
@@ -402,7 +495,9 @@ SewnGarment make_garment(const GarmentKind& kind, const ParameterValues& values,
   SewOptions o;
   o.mesh.particle_distance = particle_distance_cm;
   o.rest = kind.rest;
-  return sew_pattern(make_pattern(kind, values), o);
+  const ParameterValues v = resolve_parameters(kind, values);
+  if (kind.proxy) o.relax.body = kind.proxy(v);
+  return sew_pattern(kind.make(v), o);
 }
 
 }  // namespace gg::templates

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gg/templates/body_proxy.h"
 #include "gg/templates/pattern.h"
 #include "gg/templates/sew_pattern.h"
 
@@ -27,6 +28,9 @@ struct GarmentKind {
   std::vector<GarmentParameter> parameters;
   RestShapeOptions rest;    // how the rest shape is rounded out
   Pattern (*make)(const ParameterValues& values) = nullptr;  // every parameter present
+  // The body-sized proxy the rest shape is relaxed around (sized from the same measurements,
+  // placed in the pattern's flat placement); nullptr: none.
+  BodyProxy (*proxy)(const ParameterValues& values) = nullptr;
 };
 
 // Every garment of the library, in a fixed order.
@@ -41,7 +45,8 @@ ParameterValues resolve_parameters(const GarmentKind& kind, const ParameterValue
 // The pattern of garment `kind` for the given parameters (resolved first).
 Pattern make_pattern(const GarmentKind& kind, const ParameterValues& values = {});
 
-// The garment sewn into a template (metres, Y up, +Z front, panel groups, UVs).
+// The garment sewn into a template (metres, Y up, +Z front, panel groups, UVs), its rest shape
+// relaxed around the kind's body proxy.
 SewnGarment make_garment(const GarmentKind& kind, const ParameterValues& values = {},
                          double particle_distance_cm = 2.0);
 

@@ -1,11 +1,16 @@
 #include "gg/templates/relax_garment.h"
 
+#include <algorithm>
 #include <map>
 #include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "gg/core/errors.h"
 #include "gg/geometry/self_intersections.h"
 #include "gg/sim/cloth.h"
+#include "gg/sim/drape.h"
 
 namespace gg::templates {
 
@@ -53,15 +58,64 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
   p.self_collision = true;
   p.bend_compliance = o.bend_compliance;
   p.substeps = o.substeps;
+  p.friction = 0;  // the cloth slides over the proxy to its pattern lengths
   sim::ClothSolver solver(m.V, m.F, p);
   solver.set_rest_lengths(pattern_rest_lengths(m, solver.edges(), uv_scale));
-  // Self-collision keeps vertices apart, not triangles: a state is kept only when it has no more
-  // self-intersections than the input.
-  const int allowed = count_self_intersections(m.V, m.F);
+  double inset0 = 0;
+  if (o.body) {
+    // The grid covers the garment and a body's depth (the garment only grows to it).
+    Eigen::Vector3d lo = m.V.colwise().minCoeff().transpose() - Eigen::Vector3d::Constant(0.06);
+    Eigen::Vector3d hi = m.V.colwise().maxCoeff().transpose() + Eigen::Vector3d::Constant(0.06);
+    lo.z() = std::min(lo.z(), -0.24);
+    hi.z() = std::max(hi.z(), 0.24);
+    solver.set_body_sdf(body_proxy_sdf(*o.body, lo, hi, o.sdf_cell));
+    inset0 = sim::dressing_inset(solver, m.V, o.max_inset);
+    solver.set_body_inset(inset0);
+  }
+  // Self-collision keeps vertices apart, not triangles, and a body pushing from inside can crease
+  // the cloth where it is tight: a state is kept only when it has no more self-intersections and
+  // no more folded edges (adjacent faces at more than 90 degrees) than the input. Folds on a
+  // panel only a few triangles wide (a band collar, whose ends the relaxation creases as a sewn
+  // collar's are) are not counted.
+  std::vector<char> narrow(std::max<std::size_t>(1, m.group_names.size()), 0);
+  if (m.face_group.size() == m.num_faces() && !m.group_names.empty()) {
+    const Eigen::VectorXd l = pattern_rest_lengths(m, solver.edges(), uv_scale);
+    std::vector<double> sorted(l.data(), l.data() + l.size());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    std::vector<Eigen::AlignedBox2d> box(m.group_names.size());
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) box[m.face_group(f)].extend(m.UV.row(m.FUV(f, k)).transpose());
+    for (std::size_t g = 0; g < box.size(); ++g)
+      narrow[g] = !box[g].isEmpty() && box[g].sizes().minCoeff() / uv_scale / 100.0 < 4 * median;
+  }
+  std::vector<std::pair<int, int>> hinges;  // face pairs of the interior edges, not on narrow panels
+  {
+    std::map<std::pair<int, int>, int> first;
+    for (int f = 0; f < m.num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+        const auto [it, fresh] = first.insert({{std::min(a, b), std::max(a, b)}, f});
+        const auto on_narrow = [&](int face) { return m.face_group.size() == m.num_faces() && narrow[m.face_group(face)]; };
+        if (!fresh && !on_narrow(it->second) && !on_narrow(f)) hinges.emplace_back(it->second, f);
+      }
+  }
+  const auto folds = [&](const MatX3d& X) {
+    const auto normal = [&](int f) {
+      return (X.row(m.F(f, 1)) - X.row(m.F(f, 0))).cross(X.row(m.F(f, 2)) - X.row(m.F(f, 0))).eval();
+    };
+    int n = 0;
+    for (const auto& [f, g] : hinges) n += normal(f).dot(normal(g)) < 0;
+    return n;
+  };
+  const int allowed = count_self_intersections(m.V, m.F), allowed_folds = folds(m.V);
   MatX3d best = m.V;
+  const int grow = std::max(1, std::min(o.grow_frames, o.frames));
   for (int f = 1; f <= o.frames; ++f) {
+    if (o.body) solver.set_body_inset_target(inset0 * std::max(0.0, 1.0 - double(f) / grow));
     solver.step(1.0 / 24);
-    if ((f % 4 == 0 || f == o.frames) && count_self_intersections(solver.positions(), m.F) <= allowed)
+    if (f % 4 != 0 && f != o.frames) continue;
+    if (folds(solver.positions()) <= allowed_folds && count_self_intersections(solver.positions(), m.F) <= allowed)
       best = solver.positions();
   }
   return best;

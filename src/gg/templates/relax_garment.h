@@ -1,11 +1,15 @@
 // Relaxing a sewn garment's rest shape in the cloth simulator (gg/sim): the edges are pulled to
 // their lengths in the 2D pattern (the UV layout), so the rounded-out seams stop distorting the
-// triangles, optionally around a body-sized proxy that pushes front and back apart.
+// triangles, around a body-sized proxy that grows inside it and pushes front and back apart to a
+// body's depth and sleeves and legs into tubes around arms and legs.
 #pragma once
+
+#include <optional>
 
 #include <Eigen/Core>
 
 #include "gg/mesh/tri_mesh.h"
+#include "gg/templates/body_proxy.h"
 
 namespace gg::templates {
 
@@ -17,9 +21,14 @@ struct RelaxOptions {
   // buckle into self-intersections; with 1 they keep their roundness and the triangles relax.
   double bend_compliance = 1.0;
   int substeps = 20;
-  // Proxy: an inner surface made from the garment itself (each vertex pushed inward along its
-  // normal by proxy_depth, m) that the cloth may not enter; 0: no proxy.
-  double proxy_depth = 0.0;
+  // The body-sized proxy (garment frame: the flat placement, cm), none for a plain relaxation.
+  // It starts eroded (its distance offset inward until the garment is outside it, at most
+  // max_inset m) and grows back to full size over the first grow_frames frames, pushing every
+  // vertex it reaches outward (the drape driver's dressing phase); the remaining frames settle.
+  std::optional<BodyProxy> body;
+  int grow_frames = 16;
+  double max_inset = 0.2;
+  double sdf_cell = 0.012;  // m, the proxy's distance grid
 };
 
 // #E pattern rest lengths (m) of `edges` (#E by 2 vertex indices of the welded mesh): each edge's
@@ -33,7 +42,7 @@ double pattern_strain(const TriMesh& mesh, double uv_scale);
 
 // The garment (metres, welded, UVs from its pattern at uv_scale UV units per cm) relaxed for
 // options.frames frames without gravity, with the pattern's rest lengths, its own bending rest
-// angles and self-collision. Returns the relaxed #V by 3 positions: the last state, checked every
+// angles, self-collision and, when options.body is set, the growing body proxy as a collider. Returns the relaxed #V by 3 positions: the last state, checked every
 // 4 frames, with no more self-intersections than the input had. Where a panel is only a triangle
 // or two wide (a band collar's ends at coarse particle distances) the seam between its halves
 // may end as a crease (adjacent faces at more than 90 degrees), as a sewn collar's end does.
