@@ -45,10 +45,15 @@ ParameterValues parse_params(const std::vector<std::string>& items) {
   return v;
 }
 
-// A library garment by name, or a pattern JSON file (parameters do not apply to files).
-Pattern pattern_for(const std::string& name, const ParameterValues& params, RestShapeOptions* rest) {
+// A library garment by name, or a pattern JSON file (parameters do not apply to files). For a
+// library garment, `sew` (when given) gets its rest-shape rounding and its body proxy; a pattern
+// file is relaxed without a proxy (its placement is its own).
+Pattern pattern_for(const std::string& name, const ParameterValues& params, SewOptions* sew) {
   if (const GarmentKind* k = find_garment(name)) {
-    if (rest) *rest = k->rest;
+    if (sew) {
+      sew->rest = k->rest;
+      if (k->proxy) sew->relax.body = k->proxy(resolve_parameters(*k, params));
+    }
     return make_pattern(*k, params);
   }
   if (lower_ext(name) == ".json") {
@@ -108,7 +113,7 @@ void register_templates(CLI::App& app) {
       throw UsageError("--particle-distance: must be in [0.5, 10] cm");
     SewOptions o;
     o.mesh.particle_distance = m->particle_distance;
-    const Pattern pat = pattern_for(m->name, parse_params(m->params), &o.rest);
+    const Pattern pat = pattern_for(m->name, parse_params(m->params), &o);
     const SewnGarment g = with_source(m->name, [&] { return sew_pattern(pat, o); });
     write_mesh(g.mesh, m->out);
     info("templates make {}: {} vertices, {} faces, {} panels, {} openings -> {}", m->name, g.mesh.num_vertices(),

@@ -58,7 +58,8 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
   p.self_collision = true;
   p.bend_compliance = o.bend_compliance;
   p.substeps = o.substeps;
-  p.friction = 0;  // the cloth slides over the proxy to its pattern lengths
+  // The body's friction (ClothParams' default) holds the cloth where the growing proxy pushes it:
+  // without it a waistband creeps along the tapering hips and trousers slip off.
   sim::ClothSolver solver(m.V, m.F, p);
   solver.set_rest_lengths(pattern_rest_lengths(m, solver.edges(), uv_scale));
   double inset0 = 0;
