@@ -111,8 +111,9 @@ add_executable(garmentgen ${app_srcs})
 target_include_directories(garmentgen SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(garmentgen PRIVATE gg_templates gg_body gg_serve gg_sim gg_batch gg_pipeline gg_guide gg_texture gg_eval gg_deform gg_render gg_io gg_geometry gg_mesh gg_core gg_warnings)
 if(GG_HAVE_TORCH)
-  target_link_libraries(garmentgen PRIVATE gg_models)
+  target_link_libraries(garmentgen PRIVATE gg_models)  # not torch: gg_torch_plugin is dlopen'ed
   target_compile_definitions(garmentgen PRIVATE GG_HAVE_TORCH=1)
+  add_dependencies(garmentgen gg_torch_plugin)
 endif()
 
 if(TARGET gg_web)

@@ -14,4 +14,5 @@ if(TARGET bench_models)
   # The test encoder is built in C++ by tests/models/tiny_models.cpp (the one test file with torch).
   target_sources(bench_models PRIVATE ${PROJECT_SOURCE_DIR}/tests/models/tiny_models.cpp)
   target_link_libraries(bench_models PRIVATE gg_models torch)
+  add_dependencies(bench_models gg_torch_plugin)  # found next to bench_models (build/bin)
 endif()

@@ -52,8 +52,24 @@ endif()
 if(GG_HAVE_TORCH)
   gg_test_module(models gg_pipeline)
   target_link_libraries(gg_test_models PRIVATE torch)
-  target_compile_definitions(gg_test_models PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>")
-  add_dependencies(gg_test_models garmentgen)
+  # ImageEncoder & co. load the plug-in found next to the test binary (build/bin), as the CLI does;
+  # Libraries the loader must refuse: another interface version, another build, no entry point.
+  add_library(gg_test_wrong_abi_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/models/plugin/wrong_abi_plugin.cpp)
+  target_compile_definitions(gg_test_wrong_abi_plugin PRIVATE GG_TEST_PLUGIN_ABI=9999u)
+  add_library(gg_test_other_build_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/models/plugin/wrong_abi_plugin.cpp)
+  target_compile_definitions(gg_test_other_build_plugin PRIVATE GG_TEST_PLUGIN_ABI=1u)
+  add_library(gg_test_no_entry_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/models/plugin/no_entry_plugin.cpp)
+  foreach(bad wrong_abi other_build no_entry)
+    target_link_libraries(gg_test_${bad}_plugin PRIVATE gg_warnings)
+    set_target_properties(gg_test_${bad}_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    add_dependencies(gg_test_models gg_test_${bad}_plugin)
+  endforeach()
+  target_compile_definitions(gg_test_models PRIVATE GG_CLI_PATH="$<TARGET_FILE:garmentgen>"
+    GG_TORCH_PLUGIN_PATH="$<TARGET_FILE:gg_torch_plugin>"
+    GG_WRONG_ABI_PLUGIN_PATH="$<TARGET_FILE:gg_test_wrong_abi_plugin>"
+    GG_OTHER_BUILD_PLUGIN_PATH="$<TARGET_FILE:gg_test_other_build_plugin>"
+    GG_NO_ENTRY_PLUGIN_PATH="$<TARGET_FILE:gg_test_no_entry_plugin>")
+  add_dependencies(gg_test_models garmentgen gg_torch_plugin)
 endif()
 gg_test_module(serve)
 if(TARGET gg_test_serve)

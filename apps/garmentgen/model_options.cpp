@@ -10,6 +10,7 @@
 #include "gg/models/embedding_term.h"
 #include "gg/models/image_encoder.h"
 #include "gg/models/image_pair_metric.h"
+#include "gg/models/load_model_plugin.h"
 #include "gg/models/model_metrics.h"
 #endif
 
@@ -17,19 +18,43 @@ namespace gg::cli {
 
 #if GG_HAVE_TORCH
 
+namespace {
+// A plug-in that cannot be loaded is the option's problem: "--embed-model: LibTorch plug-in ...".
+template <class F>
+auto for_option(const char* option, F&& load) {
+  try {
+    return load();
+  } catch (const ModelPluginError& e) {
+    throw ModelPluginError(std::string(option) + ": " + e.what());
+  }
+}
+}  // namespace
+
 bool have_models() { return true; }
 
-std::string models_description() { return libtorch_description(); }
+// Loads the plug-in (--version is the one command without a model that does): what it runs with.
+std::string models_description() {
+  try {
+    const std::string d = load_model_plugin().description();
+    return fmt::format("{}, plug-in {}", d, loaded_model_plugin_file().string());
+  } catch (const ModelPluginError& e) {
+    std::string why = e.what();
+    if (why.rfind("LibTorch plug-in ", 0) == 0) why.erase(0, 17);  // said once is enough
+    return "LibTorch plug-in unavailable: " + why;
+  }
+}
 
 TermFactory load_embedding_terms(const std::string& model_file) {
-  return embedding_term_factory(std::make_shared<ImageEncoder>(model_file));
+  return for_option("--embed-model", [&] { return embedding_term_factory(std::make_shared<ImageEncoder>(model_file)); });
 }
 
 PictureMetrics load_picture_metrics(const std::string& clip_model, const std::string& lpips_model) {
   std::shared_ptr<ImageEncoder> clip;
   std::shared_ptr<ImagePairMetric> lpips;
-  if (!clip_model.empty()) clip = std::make_shared<ImageEncoder>(clip_model);
-  if (!lpips_model.empty()) lpips = std::make_shared<ImagePairMetric>(lpips_model);
+  if (!clip_model.empty())
+    clip = for_option("--clip-model", [&] { return std::make_shared<ImageEncoder>(clip_model); });
+  if (!lpips_model.empty())
+    lpips = for_option("--lpips-model", [&] { return std::make_shared<ImagePairMetric>(lpips_model); });
   return [clip, lpips](const EvaluationPictures& p) {
     nlohmann::json out{{"metrics", nlohmann::json::object()}, {"views", nlohmann::json::array()}};
     const std::size_t n = p.textured.size();

@@ -1,7 +1,8 @@
 // ImageEncoder: a TorchScript image encoder (a CLIP-family vision tower with its projection, see
-// docs/MODELS.md for the contract) loaded in-process with LibTorch. garmentgen does the
-// preprocessing: bilinear resize to the input size and CLIP mean/std normalisation. forward and
-// backward side by side: the gradient of any loss of the embeddings w.r.t. the input pixels.
+// docs/MODELS.md for the contract) run in-process by LibTorch in the plug-in (load_model_plugin.h,
+// loaded on the first model). garmentgen does the preprocessing: bilinear resize to the input size
+// and CLIP mean/std normalisation. forward and backward side by side: the gradient of any loss of
+// the embeddings w.r.t. the input pixels.
 #pragma once
 
 #include <filesystem>
@@ -24,12 +25,15 @@ struct ImageEncoderOptions {
   bool double_precision = false;   // run the model in float64 (finite-difference tests)
 };
 
+class ImageEncoderBackend;
+
 class ImageEncoder {
  public:
   // Loads and checks the model: it must be a TorchScript module whose forward takes one
   // N x 3 x S x S float tensor (S = input_size, normalised as above) and returns one N x D tensor
   // (D >= 1, finite). Throws InvalidInputError "<file>: <problem>" otherwise, IoError when the
-  // file cannot be read.
+  // file cannot be read (checked before the plug-in is loaded), ModelPluginError when the LibTorch
+  // plug-in cannot be loaded.
   explicit ImageEncoder(const std::filesystem::path& file, const ImageEncoderOptions& options = {});
   ~ImageEncoder();
   ImageEncoder(ImageEncoder&&) noexcept;
@@ -49,8 +53,10 @@ class ImageEncoder {
   std::vector<std::vector<double>> backward(const Eigen::MatrixXd& dL_dE);
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::filesystem::path file_;
+  ImageEncoderOptions options_;
+  std::unique_ptr<ImageEncoderBackend> backend_;  // in the plug-in
+  int dimension_ = 0;
 };
 
 }  // namespace gg

@@ -1,6 +1,6 @@
 // ImagePairMetric: a TorchScript perceptual distance between two images (an LPIPS-style network,
-// see docs/MODELS.md for the contract), loaded in-process with LibTorch; used by `evaluate
-// --lpips-model`.
+// see docs/MODELS.md for the contract), run in-process by LibTorch in the plug-in
+// (load_model_plugin.h); used by `evaluate --lpips-model`.
 #pragma once
 
 #include <filesystem>
@@ -13,11 +13,14 @@
 
 namespace gg {
 
+class ImagePairMetricBackend;
+
 class ImagePairMetric {
  public:
   // The model's forward takes two N x 3 x H x W float tensors with values in [-1, 1] (LPIPS'
   // convention) and returns N distances (any shape with N elements, e.g. N x 1 x 1 x 1).
-  // Checked on load with 2 x 3 x 64 x 64 inputs; throws InvalidInputError "<file>: <problem>".
+  // Checked on load with 2 x 3 x 64 x 64 inputs; throws InvalidInputError "<file>: <problem>",
+  // IoError when the file cannot be read, ModelPluginError when the plug-in cannot be loaded.
   explicit ImagePairMetric(const std::filesystem::path& file);
   ~ImagePairMetric();
   ImagePairMetric(ImagePairMetric&&) noexcept;
@@ -30,12 +33,8 @@ class ImagePairMetric {
   Eigen::VectorXd distances(const std::vector<RenderImage>& a, const std::vector<RenderImage>& b);
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::filesystem::path file_;
+  std::unique_ptr<ImagePairMetricBackend> backend_;  // in the plug-in
 };
-
-// "LibTorch 1.13.1 (CPU)" or with ", CUDA" when the library was built with CUDA and a device is
-// available: what `garmentgen --version` prints.
-std::string libtorch_description();
 
 }  // namespace gg
