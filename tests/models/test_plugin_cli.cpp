@@ -151,6 +151,17 @@ TEST_F(PluginCli, UnloadablePluginsFailWithOneLineNamingTheOption) {
     EXPECT_FALSE(contains(v.out, "unavailable: LibTorch plug-in")) << v.out;
     EXPECT_TRUE(contains(v.out, c.problem)) << v.out;
   }
+  // generate, before any stage runs.
+  ASSERT_EQ(run_cli("example-image tshirt --height 128 --out " + (dir_ / "photo.png").string()).code, 0);
+  const CliResult g = run_with_plugin((dir_ / "missing.so").string(),
+                                      "generate --quiet --image " + (dir_ / "photo.png").string() + " --template " +
+                                          (dir_ / "t.obj").string() + " --embed-model " +
+                                          (dir_ / "enc.pt").string() + " --out " + (dir_ / "gen").string());
+  EXPECT_EQ(g.code, 3) << g.out;
+  EXPECT_EQ(lines(g.out), 1) << g.out;
+  EXPECT_EQ(g.out.rfind("garmentgen: error: --embed-model: LibTorch plug-in " + (dir_ / "missing.so").string(), 0), 0u)
+      << g.out;
+  EXPECT_FALSE(fs::exists(dir_ / "gen"));
   // A missing model file is the model's problem, found before any plug-in is looked for.
   const CliResult m = run_with_plugin((dir_ / "missing.so").string(),
                                       "deform --quiet --template " + (dir_ / "t.obj").string() + " --guide " +
