@@ -24,7 +24,8 @@ ImagePairMetric& ImagePairMetric::operator=(ImagePairMetric&&) noexcept = defaul
 
 const std::filesystem::path& ImagePairMetric::file() const { return file_; }
 
-Eigen::VectorXd ImagePairMetric::distances(const std::vector<RenderImage>& a, const std::vector<RenderImage>& b) {
+Eigen::VectorXd ImagePairMetric::distances(const std::vector<RenderImage>& a,
+                                           const std::vector<RenderImage>& b) {
   return backend_->distances(a, b);
 }
 

@@ -37,7 +37,8 @@ class ImageEncoderBackend {
 class ImagePairMetricBackend {
  public:
   virtual ~ImagePairMetricBackend() = default;
-  virtual Eigen::VectorXd distances(const std::vector<RenderImage>& a, const std::vector<RenderImage>& b) = 0;
+  virtual Eigen::VectorXd distances(const std::vector<RenderImage>& a,
+                                    const std::vector<RenderImage>& b) = 0;
 };
 
 // What the plug-in offers; one object per process, owned by the plug-in (never unloaded).
@@ -48,11 +49,10 @@ class ModelPlugin {
   virtual std::string description() const = 0;
   // Load and check a model (the contracts of docs/MODELS.md); `threads` >= 1 is LibTorch's
   // intra-op thread count. Throws IoError / InvalidInputError "<file>: <problem>".
-  virtual std::unique_ptr<ImageEncoderBackend> load_image_encoder(const std::filesystem::path& file,
-                                                                  const ImageEncoderOptions& options,
-                                                                  int threads) = 0;
-  virtual std::unique_ptr<ImagePairMetricBackend> load_image_pair_metric(const std::filesystem::path& file,
-                                                                         int threads) = 0;
+  virtual std::unique_ptr<ImageEncoderBackend> load_image_encoder(
+      const std::filesystem::path& file, const ImageEncoderOptions& options, int threads) = 0;
+  virtual std::unique_ptr<ImagePairMetricBackend> load_image_pair_metric(
+      const std::filesystem::path& file, int threads) = 0;
 };
 
 }  // namespace gg
@@ -61,9 +61,9 @@ extern "C" {
 
 // C layout, so that the executable can read the versions before any C++ object crosses over.
 struct GgModelPluginEntry {
-  std::uint32_t abi;              // GG_MODEL_PLUGIN_ABI of the plug-in's build
-  const char* build;              // GG_MODEL_PLUGIN_BUILD of the plug-in's build
-  gg::ModelPlugin* (*create)();   // called only when both match the executable's
+  std::uint32_t abi;             // GG_MODEL_PLUGIN_ABI of the plug-in's build
+  const char* build;             // GG_MODEL_PLUGIN_BUILD of the plug-in's build
+  gg::ModelPlugin* (*create)();  // called only when both match the executable's
 };
 
 // The plug-in's one exported symbol (kModelPluginSymbol in load_model_plugin.h).
