@@ -76,3 +76,40 @@ TEST(RepulsionLoss, GradientMatchesFiniteDifferences) {
     EXPECT_NEAR(an, fd, 1e-5 * std::max(1.0, std::abs(fd))) << "trial " << trial;
   }
 }
+
+// The candidate list gives the fresh search's pairs, value and gradient exactly, while the top
+// sheet is lowered onto the bottom one in small steps (reused lists) and in one jump (a rebuild).
+TEST(RepulsionLoss, CandidateListMatchesAFreshSearchExactly) {
+  const gg::TriMesh m = two_sheets(10);
+  const gg::RepulsionLoss loss(m.V, m.F);
+  const double r = loss.radius();
+  const Eigen::Index nv = m.V.rows() / 2;
+  gg::Rng rng(11);
+  gg::RepulsionCandidates cand;
+  gg::MatX3d V = m.V;
+  V.bottomRows(nv).col(2).array() = 3.0 * r;
+  int steps = 0, touching = 0;
+  auto check = [&](const gg::MatX3d& X) {
+    gg::MatX3d g_fresh, g_cand;
+    int p_fresh = -1, p_cand = -2;
+    const double e_fresh = loss.evaluate(X, &g_fresh, &p_fresh);
+    const double e_cand = loss.evaluate(X, &g_cand, &p_cand, &cand);
+    EXPECT_EQ(e_fresh, e_cand);
+    EXPECT_EQ(p_fresh, p_cand);
+    EXPECT_TRUE(g_fresh == g_cand);
+    ++steps;
+    touching += p_fresh > 0;
+  };
+  for (int s = 0; s < 60; ++s) {
+    V.bottomRows(nv).col(2).array() -= 0.05 * r;
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      for (int k = 0; k < 3; ++k) V(i, k) += 0.01 * r * rng.uniform(-1, 1);
+    check(V);
+  }
+  EXPECT_GT(touching, 20);                // the sheets came within r of each other
+  EXPECT_LT(cand.builds, steps / 3);      // most steps reused the list
+  const long before = cand.builds;
+  V.bottomRows(nv).col(0).array() += 2.0 * r;  // far beyond the skin: must rebuild
+  check(V);
+  EXPECT_EQ(cand.builds, before + 1);
+}

@@ -162,6 +162,44 @@ TEST(MeshRenderer, AlphaIsCoverage) {
   }
 }
 
+// alpha_only renders the same alpha and gives the same alpha gradient as a full render, bit for
+// bit, on meshes whose silhouettes overlap other parts of the surface (a closed blob and two
+// crossing bumpy sheets).
+TEST(MeshRenderer, AlphaOnlyMatchesTheFullRenderExactly) {
+  TriMesh sheets = bumpy_sheet();
+  {
+    const TriMesh b = bumpy_sheet();
+    const Eigen::Index nv = sheets.V.rows(), nf = sheets.F.rows();
+    sheets.V.conservativeResize(2 * nv, 3);
+    sheets.F.conservativeResize(2 * nf, 3);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    sheets.V.bottomRows(nv) = (b.V * R.transpose()).rowwise() + Eigen::RowVector3d(0.2, 0.1, 0.3);
+    sheets.F.bottomRows(nf) = b.F.array() + int(nv);
+  }
+  const Camera cam = make_perspective_camera({0.5, 0.8, 4}, {0, 0, 0}, {0, 1, 0}, 40, 96, 80);
+  for (const TriMesh& m : {blob(), sheets}) {
+    MeshRenderer full(m.F), alpha(m.F);
+    RenderOptions ao;
+    ao.alpha_only = true;
+    const std::vector<double> img_full = full.forward(m.V, cam);
+    const std::vector<double>& img_alpha = alpha.forward(m.V, cam, ao);
+    ASSERT_EQ(img_full.size(), img_alpha.size());
+    int partial = 0;
+    for (std::size_t p = 0; p < img_full.size() / 2; ++p) {
+      EXPECT_EQ(img_full[2 * p + 1], img_alpha[2 * p + 1]) << "pixel " << p;
+      partial += img_full[2 * p + 1] > 0.0 && img_full[2 * p + 1] < 1.0;
+    }
+    EXPECT_GT(partial, 50);  // antialiased edges were there to compare
+    std::vector<double> w(img_full.size(), 0.0);
+    for (std::size_t p = 0; p < w.size() / 2; ++p) w[2 * p + 1] = std::sin(0.37 * double(p));
+    MatX3d g_full = MatX3d::Zero(m.V.rows(), 3), g_alpha = MatX3d::Zero(m.V.rows(), 3);
+    full.backward(m.V, w, &g_full);
+    alpha.backward(m.V, w, &g_alpha);
+    EXPECT_GT(g_full.norm(), 0.0);
+    EXPECT_TRUE((g_full.array() == g_alpha.array()).all());
+  }
+}
+
 TEST(RenderLoss2D, ZeroOnItsOwnTargetsAndPositiveElsewhere) {
   const TriMesh m = blob();
   RenderLossOptions o;

@@ -170,7 +170,7 @@ struct Antialiaser::Impl {
   std::vector<std::vector<Crossing>> lists;
   render_detail::GradientScatter<2> scatter;
 
-  void analyse(const Context& ctx) {
+  void analyse(const Context& ctx, bool background_pairs_only) {
     const int W = width, H = height;
     chunks = num_chunks(H, kRowsPerChunk);
     if (lists.size() < chunks) lists.resize(chunks);
@@ -186,9 +186,12 @@ struct Antialiaser::Impl {
           const std::size_t pix = row + x;
           const int t = tri[pix];
           // Most pairs have one triangle (or background) on both sides: nothing to analyse.
-          if (x + 1 < W && tri[pix + 1] != t && analyse_pair(ctx, W, pix, pix + 1, 0, &c))
+          auto wanted = [&](int u) {
+            return u != t && (!background_pairs_only || u < 0 || t < 0);
+          };
+          if (x + 1 < W && wanted(tri[pix + 1]) && analyse_pair(ctx, W, pix, pix + 1, 0, &c))
             out.push_back(c);
-          if (!last_row && tri[pix + W] != t && analyse_pair(ctx, W, pix, pix + W, 1, &c))
+          if (!last_row && wanted(tri[pix + W]) && analyse_pair(ctx, W, pix, pix + W, 1, &c))
             out.push_back(c);
         }
       }
@@ -235,7 +238,7 @@ Antialiaser& Antialiaser::operator=(const Antialiaser&) {
 void Antialiaser::forward(const std::vector<double>& color, int channels,
                           const RasterOutput& rast, const Eigen::Ref<const MatX4d>& clip,
                           const Eigen::Ref<const MatX3i>& F, const Connectivity& topology,
-                          std::vector<double>* out) {
+                          std::vector<double>* out, bool background_pairs_only) {
   const int W = rast.width, H = rast.height, C = channels;
   if (color.size() != std::size_t(rast.num_pixels()) * C)
     throw InvalidInputError("antialias: colour buffer size does not match the image");
@@ -244,7 +247,7 @@ void Antialiaser::forward(const std::vector<double>& color, int channels,
   m.height = H;
   screen_positions(clip, W, H, &m.screen);
   const Context ctx{rast, F, topology, m.screen};
-  m.analyse(ctx);
+  m.analyse(ctx, background_pairs_only);
   *out = color;
   m.for_each_crossing([&](std::size_t, const Crossing& c) {
     std::size_t recv, src;

@@ -37,9 +37,13 @@ class Antialiaser {
   Antialiaser(const Antialiaser&);
   Antialiaser& operator=(const Antialiaser&);
 
+  // background_pairs_only: examine only pairs with the background on one side. Pairs of two
+  // covered pixels blend nothing and carry no gradient when the colour is the same on every
+  // triangle (e.g. alpha alone), so the result is then the same as examining every pair.
   void forward(const std::vector<double>& color, int channels, const RasterOutput& rast,
                const Eigen::Ref<const MatX4d>& clip, const Eigen::Ref<const MatX3i>& F,
-               const Connectivity& topology, std::vector<double>* out);
+               const Connectivity& topology, std::vector<double>* out,
+               bool background_pairs_only = false);
   // d_out: `channels` per pixel. Writes dL/dcolor to *d_color and adds dL/dclip to *d_clip.
   void backward(const std::vector<double>& color, int channels,
                 const Eigen::Ref<const MatX4d>& clip, const std::vector<double>& d_out,

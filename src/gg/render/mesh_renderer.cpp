@@ -19,18 +19,27 @@ const std::vector<double>& MeshRenderer::forward(const Eigen::Ref<const MatX3d>&
   options_ = options;
   clip_ = clip_positions(V, camera);
   rasterizer_.rasterize(clip_, F_, camera.width, camera.height, &rast_, /*barycentrics=*/false);
-  shade_ = shade_faces(V, F_, camera, options.shading);
   const std::size_t np = rast_.num_pixels();
+  if (!options.alpha_only) {
+    // Shades of the faces that cover a pixel (only those are read), in face order.
+    visible_.assign(std::size_t(F_.rows()), 0);
+    for (std::size_t p = 0; p < np; ++p)
+      if (rast_.tri[p] >= 0) visible_[std::size_t(rast_.tri[p])] = 1;
+    visible_faces_.clear();
+    for (std::size_t f = 0; f < visible_.size(); ++f)
+      if (visible_[f]) visible_faces_.push_back(int(f));
+    shade_faces(V, F_, camera, options.shading, visible_faces_, &shade_);
+  }
   color_.resize(2 * np);
   parallel_for(np, [&](std::size_t b, std::size_t e) {
     for (std::size_t p = b; p < e; ++p) {
       const int f = rast_.tri[p];
-      color_[2 * p] = f < 0 ? options.background : shade_[f];
+      color_[2 * p] = f < 0 || options.alpha_only ? options.background : shade_[f];
       color_[2 * p + 1] = f < 0 ? 0.0 : 1.0;
     }
   }, 8192);
   if (options.antialias)
-    antialiaser_.forward(color_, 2, rast_, clip_, F_, *topology_, &image_);
+    antialiaser_.forward(color_, 2, rast_, clip_, F_, *topology_, &image_, options.alpha_only);
   else
     image_ = color_;
   return image_;
@@ -47,12 +56,14 @@ void MeshRenderer::backward(const Eigen::Ref<const MatX3d>& V, const std::vector
   } else {
     d_color_ = d_image;
   }
-  Eigen::VectorXd d_shade = Eigen::VectorXd::Zero(F_.rows());
-  for (std::size_t p = 0; p < np; ++p) {
-    const int f = rast_.tri[p];
-    if (f >= 0) d_shade[f] += d_color_[2 * p];
+  if (!options_.alpha_only) {
+    Eigen::VectorXd d_shade = Eigen::VectorXd::Zero(F_.rows());
+    for (std::size_t p = 0; p < np; ++p) {
+      const int f = rast_.tri[p];
+      if (f >= 0) d_shade[f] += d_color_[2 * p];
+    }
+    shade_faces_backward(V, F_, camera_, options_.shading, d_shade, d_V);
   }
-  shade_faces_backward(V, F_, camera_, options_.shading, d_shade, d_V);
   clip_positions_backward(camera_, d_clip_, d_V);
 }
 

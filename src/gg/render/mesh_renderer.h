@@ -32,6 +32,10 @@ struct RenderOptions {
   ShadingOptions shading;
   double background = 0.0;  // gray level of background pixels in the shaded image
   bool antialias = true;    // off: hard silhouettes and no silhouette gradients
+  // Only the alpha channel is wanted: no shading (the shade channel holds `background`
+  // everywhere and carries no gradient), and antialiasing examines only pixel pairs next to the
+  // background. Alpha and its gradient are the same as in a full render.
+  bool alpha_only = false;
 };
 
 // A supervision image of a mesh from one camera: RGB shade (3 channels, all equal: the shading is
@@ -77,6 +81,8 @@ class MeshRenderer {
   RenderOptions options_;
   MatX4d clip_;
   Eigen::VectorXd shade_;
+  std::vector<char> visible_;      // per face: covers a pixel of the last forward
+  std::vector<int> visible_faces_;
   std::vector<double> color_, image_, d_color_;
   MatX4d d_clip_;
 };

@@ -80,6 +80,15 @@ void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Re
       const double sx[3] = {q0.sx, q1.sx, q2.sx}, sy[3] = {q0.sy, q1.sy, q2.sy};
       const double sz[3] = {q0.sz, q1.sz, q2.sz};
       const std::int64_t X[3] = {q0.X, q1.X, q2.X}, Y[3] = {q0.Y, q1.Y, q2.Y};
+      // Triangles whose box holds no pixel centre (most of a fine mesh in a small view) are
+      // dropped before their edge set-up.
+      const std::int64_t xmin = std::min({X[0], X[1], X[2]}), xmax = std::max({X[0], X[1], X[2]});
+      const std::int64_t ymin = std::min({Y[0], Y[1], Y[2]}), ymax = std::max({Y[0], Y[1], Y[2]});
+      t.x0 = int(std::max<std::int64_t>(0, ceil_div(xmin - kHalf, kOne)));
+      t.x1 = int(std::min<std::int64_t>(width - 1, floor_div(xmax - kHalf, kOne)));
+      t.y0 = int(std::max<std::int64_t>(0, ceil_div(ymin - kHalf, kOne)));
+      t.y1 = int(std::min<std::int64_t>(height - 1, floor_div(ymax - kHalf, kOne)));
+      if (t.x0 > t.x1 || t.y0 > t.y1) continue;
       std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
       if (area == 0) continue;
       int o[3] = {0, 1, 2};
@@ -94,13 +103,6 @@ void Rasterizer::rasterize(const Eigen::Ref<const MatX4d>& clip, const Eigen::Re
         t.C[o[k]] = dy * X[a] - dx * Y[a];
         t.bias[o[k]] = (dy > 0 || (dy == 0 && dx < 0)) ? 1 : 0;
       }
-      const std::int64_t xmin = std::min({X[0], X[1], X[2]}), xmax = std::max({X[0], X[1], X[2]});
-      const std::int64_t ymin = std::min({Y[0], Y[1], Y[2]}), ymax = std::max({Y[0], Y[1], Y[2]});
-      t.x0 = int(std::max<std::int64_t>(0, ceil_div(xmin - kHalf, kOne)));
-      t.x1 = int(std::min<std::int64_t>(width - 1, floor_div(xmax - kHalf, kOne)));
-      t.y0 = int(std::max<std::int64_t>(0, ceil_div(ymin - kHalf, kOne)));
-      t.y1 = int(std::min<std::int64_t>(height - 1, floor_div(ymax - kHalf, kOne)));
-      if (t.x0 > t.x1 || t.y0 > t.y1) continue;
       const double ux = sx[1] - sx[0], uy = sy[1] - sy[0], vx = sx[2] - sx[0], vy = sy[2] - sy[0];
       const double det = ux * vy - uy * vx;
       if (std::abs(det) > 1e-300) {

@@ -95,7 +95,9 @@ double RenderLoss2D::silhouette_loss(const Eigen::Ref<const MatX3d>& V, const Ca
                                      const RenderImage& mask, MatX3d* grad, double* iou) {
   check_image(mask, camera, 1, "mask");
   MeshRenderer& r = renderers_.front();
-  const std::vector<double>& img = r.forward(V, camera, options_.render);
+  RenderOptions alpha = options_.render;  // only alpha enters this loss
+  alpha.alpha_only = true;
+  const std::vector<double>& img = r.forward(V, camera, alpha);
   const std::size_t np = std::size_t(camera.width) * camera.height;
   const double inv = 1.0 / double(np);
   if (d_images_.empty()) d_images_.resize(1);

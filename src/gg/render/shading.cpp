@@ -45,6 +45,18 @@ Eigen::VectorXd shade_faces(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<
   return s;
 }
 
+void shade_faces(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
+                 const Camera& camera, const ShadingOptions& o, const std::vector<int>& faces,
+                 Eigen::VectorXd* shade) {
+  const Eigen::Vector3d fwd = camera.forward();
+  if (shade->size() != F.rows()) shade->resize(F.rows());
+  FaceLight fl;
+  for (int f : faces) {
+    face_light(V, F, f, camera, fwd, &fl);
+    (*shade)[f] = o.ambient + o.diffuse * std::abs(fl.n.dot(fl.l));
+  }
+}
+
 void shade_faces_backward(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
                           const Camera& camera, const ShadingOptions& o,
                           const Eigen::Ref<const Eigen::VectorXd>& d_shade, MatX3d* d_V) {

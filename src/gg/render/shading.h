@@ -3,6 +3,8 @@
 // folds and wrinkles inside the silhouette; the backward pass differentiates it.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "gg/mesh/tri_mesh.h"
@@ -20,6 +22,12 @@ struct ShadingOptions {
 // (orthographic). Degenerate faces get the ambient term.
 Eigen::VectorXd shade_faces(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
                             const Camera& camera, const ShadingOptions& options = {});
+
+// The same for the listed faces only: writes (*shade)[f] for f in `faces` (#F entries; *shade is
+// resized to #F when its size differs, other entries are left as they are).
+void shade_faces(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
+                 const Camera& camera, const ShadingOptions& options, const std::vector<int>& faces,
+                 Eigen::VectorXd* shade);
 
 // Backward of shade_faces: adds dL/dV (#V by 3) for dL/dshade (#F).
 void shade_faces_backward(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,

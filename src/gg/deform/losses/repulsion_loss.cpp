@@ -15,7 +15,8 @@ RepulsionLoss::RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Re
                              const RepulsionLossOptions& options)
     : WeightedLossTerm("repel", LossDomain::kPositions),
       V0_(V0),
-      radius_(options.radius), rest_factor_(options.rest_factor) {
+      radius_(options.radius), rest_factor_(options.rest_factor), skin_(options.skin) {
+  if (!(skin_ > 0.0)) throw InvalidInputError("repulsion loss: the candidate skin must be positive");
   if (V0.rows() == 0) throw InvalidInputError("repulsion loss: empty template");
   loss_detail::check_faces(F, V0.rows(), "repulsion loss");
   if (radius_ <= 0.0) {
@@ -27,18 +28,56 @@ RepulsionLoss::RepulsionLoss(const Eigen::Ref<const MatX3d>& V0, const Eigen::Re
   if (!(radius_ > 0.0)) throw InvalidInputError("repulsion loss: the radius must be positive");
 }
 
-double RepulsionLoss::evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs) const {
+namespace {
+
+// Squared distance as nanoflann's L2_Simple_Adaptor sums it (query i, point j), so that a pair
+// from a candidate list passes the radius test exactly when a fresh KD-tree search returns it.
+inline double squared_distance(const Eigen::Ref<const MatX3d>& V, int i, int j) {
+  double d2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = V(i, k) - V(j, k);
+    d2 += d * d;
+  }
+  return d2;
+}
+
+}  // namespace
+
+double RepulsionLoss::evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs,
+                               RepulsionCandidates* candidates) const {
   if (V.rows() != V0_.rows()) {
     throw InvalidInputError(fmt::format("repulsion loss: {} vertices, template has {}", V.rows(), V0_.rows()));
   }
   const double r = radius_, rest = rest_factor_ * radius_;
-  const std::vector<std::pair<int, int>> near = NearestPoints(V).pairs_within(r);
+  std::vector<std::pair<int, int>> fresh;
+  const std::vector<std::pair<int, int>>* near = &fresh;
+  if (candidates) {
+    RepulsionCandidates& c = *candidates;
+    bool valid = c.built_at.rows() == V.rows();
+    if (valid) {
+      const double limit = 0.5 * skin_ * r;
+      valid = ((V - c.built_at).rowwise().squaredNorm().array() <= limit * limit).all();
+    }
+    if (!valid) {
+      c.pairs = NearestPoints(V).pairs_within((1.0 + skin_) * r);
+      std::erase_if(c.pairs, [&](const std::pair<int, int>& p) {
+        return (V0_.row(p.first) - V0_.row(p.second)).norm() <= rest;
+      });
+      c.built_at = V;
+      ++c.builds;
+    }
+    near = &c.pairs;
+  } else {
+    fresh = NearestPoints(V).pairs_within(r);
+  }
   const double inv_n = 1.0 / double(V.rows());
   if (grad) grad->setZero(V.rows(), 3);
   double e = 0.0;
   int pairs = 0;
-  for (const auto& [i, j] : near) {
-    if ((V0_.row(i) - V0_.row(j)).norm() <= rest) continue;
+  for (const auto& [i, j] : *near) {
+    // A candidate list holds pairs up to (1 + skin) r: the fresh search's radius test first.
+    if (candidates && !(squared_distance(V, i, j) < r * r)) continue;
+    if (!candidates && (V0_.row(i) - V0_.row(j)).norm() <= rest) continue;
     const Eigen::RowVector3d diff = V.row(i) - V.row(j);
     const double d = diff.norm();
     if (d >= r) continue;

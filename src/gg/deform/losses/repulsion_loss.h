@@ -9,7 +9,16 @@
 // r defaults to the template's mean edge length. The pair set is found anew at every call
 // (KD-tree over the current vertices) and held fixed for the gradient, which is exact almost
 // everywhere: dE/dv_i = −(2/#V) Σ_j (1 − d_ij/r) (v_i − v_j) / (r d_ij).
+//
+// Candidate lists (a Verlet list): an optimiser moves the vertices a little per iteration, so a
+// RepulsionCandidates object keeps the pairs that are far apart in the template and closer than
+// r + skin at the positions V_b where the list was built. While no vertex has moved more than
+// skin/2 from V_b, every pair closer than r now is in the list (d_b ≤ d + |Δv_i| + |Δv_j|), so
+// the list gives exactly the pair set, order and sums of a fresh search; otherwise it is rebuilt.
 #pragma once
+
+#include <utility>
+#include <vector>
 
 #include "gg/deform/loss_term.h"
 #include "gg/mesh/tri_mesh.h"
@@ -19,6 +28,15 @@ namespace gg {
 struct RepulsionLossOptions {
   double radius = 0.0;       // 0: the template's mean edge length
   double rest_factor = 2.0;  // pairs closer than this many radii in the template are neighbours
+  double skin = 1.0;         // candidate lists (RepulsionCandidates) hold pairs within (1 + skin)·r
+};
+
+// The candidate pairs of one RepulsionLoss, kept between calls (see the header comment). Any
+// state is valid: a list built for other positions, or for another vertex count, is rebuilt.
+struct RepulsionCandidates {
+  MatX3d built_at;                         // V_b
+  std::vector<std::pair<int, int>> pairs;  // i < j, sorted, far apart in the template
+  long builds = 0;                         // how often the list was (re)built
 };
 
 // A LossTerm named "repel" over positions.
@@ -31,9 +49,13 @@ class RepulsionLoss : public WeightedLossTerm {
                 const RepulsionLossOptions& options = {});
   // V #V by 3. If grad != nullptr it is resized to #V by 3 and set to dE/dV. `num_pairs` (when
   // not null) receives the number of repelled pairs.
-  double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs = nullptr) const;
+  // With `candidates` (not null) the pairs come from that list, rebuilt when needed; the result
+  // is the same as without it, bit for bit.
+  double evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs = nullptr,
+                  RepulsionCandidates* candidates = nullptr) const;
+  // The term keeps its own candidate list across iterations.
   double unweighted(const LossState& state, MatX3d* grad, LossLog&) override {
-    return evaluate(state.V, grad);
+    return evaluate(state.V, grad, nullptr, &candidates_);
   }
   double radius() const { return radius_; }
 
@@ -41,6 +63,8 @@ class RepulsionLoss : public WeightedLossTerm {
   MatX3d V0_;
   double radius_ = 0.0;
   double rest_factor_ = 2.0;
+  double skin_ = 1.0;
+  RepulsionCandidates candidates_;
 };
 
 }  // namespace gg
