@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "gg/core/rng.h"
 #include "gg/deform/losses/repulsion_loss.h"
 #include "gg/mesh/primitives.h"
@@ -108,8 +110,13 @@ TEST(RepulsionLoss, CandidateListMatchesAFreshSearchExactly) {
   }
   EXPECT_GT(touching, 20);                // the sheets came within r of each other
   EXPECT_LT(cand.builds, steps / 3);      // most steps reused the list
+  // Moving, turning and growing the whole garment keeps the list (its affine part is taken out).
   const long before = cand.builds;
-  V.bottomRows(nv).col(0).array() += 2.0 * r;  // far beyond the skin: must rebuild
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const gg::MatX3d moved = ((1.05 * V * Rz.transpose()).rowwise() + Eigen::RowVector3d(3.0, -2.0, 1.0)).eval();
+  check(moved);
+  EXPECT_EQ(cand.builds, before);
+  V.bottomRows(nv).col(0).array() += 2.0 * r;  // one sheet slides far beyond the skin: rebuild
   check(V);
   EXPECT_EQ(cand.builds, before + 1);
 }

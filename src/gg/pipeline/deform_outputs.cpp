@@ -27,6 +27,17 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
     for (const auto& c : r.convergence)
       j["convergence_phases"].push_back({{"after_iteration", c.iteration}, {"reason", c.reason}});
   }
+  // What the convergence stop looks at, every 10th iteration and the last: the weighted total
+  // and the silhouette IoU of the silhouette term (when there is one).
+  nlohmann::json trace = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    if (i % 10 != 9 && i + 1 != r.history.size()) continue;
+    const IterationLog& log = r.history[i];
+    nlohmann::json e = {{"iteration", log.iteration + 1}, {"total", log.total}};
+    if (const auto it = log.terms.find("sil_iou"); it != log.terms.end()) e["sil_iou"] = it->second;
+    trace.push_back(e);
+  }
+  j["convergence_trace"] = trace;
   j["rollbacks"] = r.rollbacks;
   j["preparation"] = r.preparation;
   j["solver"] = r.solver;

@@ -1,6 +1,9 @@
 #include "gg/deform/losses/repulsion_loss.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 #include <fmt/core.h>
 
@@ -41,6 +44,42 @@ inline double squared_distance(const Eigen::Ref<const MatX3d>& V, int i, int j) 
   return d2;
 }
 
+// Whether a list built at B with radius (1 + skin) r still holds every pair closer than r at V.
+// The motion since B is split into an affine part and a residual, V_k = B_k M + c + e_k: a pair
+// left out of the list had |B_i - B_j| >= (1 + skin) r, so now
+//   |V_i - V_j| >= sigma_min(M) (1 + skin) r - |e_i| - |e_j|,
+// and the list is valid while that bound is at least r. Taking out the affine part keeps lists
+// valid while the garment moves, turns or grows as a whole (which moves every vertex by far more
+// than it changes the distances between close ones).
+bool list_still_valid(const MatX3d& B, const Eigen::Ref<const MatX3d>& V, double r, double skin) {
+  const Eigen::Index n = B.rows();
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+  if (n >= 4) {
+    // Least squares [B 1] X = V through the 4 by 4 normal equations.
+    Eigen::Matrix4d N;
+    N.topLeftCorner<3, 3>() = B.transpose() * B;
+    const Eigen::RowVector3d s = B.colwise().sum();
+    N.block<1, 3>(3, 0) = s;
+    N.block<3, 1>(0, 3) = s.transpose();
+    N(3, 3) = double(n);
+    Eigen::Matrix<double, 4, 3> R;
+    R.topRows<3>() = B.transpose() * V;
+    R.row(3) = V.colwise().sum();
+    const Eigen::Matrix<double, 4, 3> X = N.ldlt().solve(R);
+    if (X.allFinite()) {
+      M = X.topRows<3>();
+      c = X.row(3);
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(M.transpose() * M, Eigen::EigenvaluesOnly);
+  const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues().minCoeff()));
+  const double e_max = std::sqrt((V - ((B * M).rowwise() + c)).rowwise().squaredNorm().maxCoeff());
+  // A relative margin for the rounding of the distances compared.
+  return sigma_min * (1.0 + skin) * r - 2.0 * e_max >= r * (1.0 + 1e-9);
+}
+
 }  // namespace
 
 double RepulsionLoss::evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, int* num_pairs,
@@ -53,11 +92,7 @@ double RepulsionLoss::evaluate(const Eigen::Ref<const MatX3d>& V, MatX3d* grad, 
   const std::vector<std::pair<int, int>>* near = &fresh;
   if (candidates) {
     RepulsionCandidates& c = *candidates;
-    bool valid = c.built_at.rows() == V.rows();
-    if (valid) {
-      const double limit = 0.5 * skin_ * r;
-      valid = ((V - c.built_at).rowwise().squaredNorm().array() <= limit * limit).all();
-    }
+    const bool valid = c.built_at.rows() == V.rows() && list_still_valid(c.built_at, V, r, skin_);
     if (!valid) {
       c.pairs = NearestPoints(V).pairs_within((1.0 + skin_) * r);
       std::erase_if(c.pairs, [&](const std::pair<int, int>& p) {

@@ -12,9 +12,11 @@
 //
 // Candidate lists (a Verlet list): an optimiser moves the vertices a little per iteration, so a
 // RepulsionCandidates object keeps the pairs that are far apart in the template and closer than
-// r + skin at the positions V_b where the list was built. While no vertex has moved more than
-// skin/2 from V_b, every pair closer than r now is in the list (d_b ≤ d + |Δv_i| + |Δv_j|), so
+// (1 + skin)·r at the positions V_b where the list was built. While no vertex has moved more than
+// skin·r/2 from V_b, every pair closer than r now is in the list (d_b ≤ d + |Δv_i| + |Δv_j|), so
 // the list gives exactly the pair set, order and sums of a fresh search; otherwise it is rebuilt.
+// The motion is measured after taking out its best-fitting affine part (the bound in the .cpp),
+// so moving or scaling the whole garment does not force rebuilds.
 #pragma once
 
 #include <utility>
