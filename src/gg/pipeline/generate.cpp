@@ -51,10 +51,12 @@ DeformConfig GenerateOptions::default_generate_config() {
   c.weights["lap"] = 5.0;
   // Stop when converged (docs/PERFORMANCE.md, "generate end to end"): --iterations is the upper bound.
   c.stop_window = 50;
-  // With the stop on, coarse_view_size (128^2 views until the first convergence) applies. Guide
-  // and garment samples are both drawn anew every iteration: one fixed set of guide samples
-  // left the 43K-face T-shirt at silhouette IoU 0.957 against 0.971 with fresh ones, and holding
-  // the garment's for 10 iterations cost IoU too (docs/PERFORMANCE.md).
+  // With the stop on, coarse_view_size (128^2 views until the first convergence) applies. The
+  // guide's samples are drawn once (the garment's stay fresh every iteration: holding them for
+  // 10 cost IoU). On templates with more vertices than guide samples, fresh guide samples
+  // (`"guide_resample_every": 1`) fit better: 43K-face T-shirt IoU 0.971 against 0.957
+  // (docs/PERFORMANCE.md, third round).
+  c.guide_resample_every = 0;
   return c;
 }
 
