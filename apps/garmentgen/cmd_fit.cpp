@@ -20,6 +20,11 @@ void register_fit(CLI::App& app) {
   cmd->add_option("--body-units", o->body_units, "Unit of a body mesh file (default: inferred from its size)");
   cmd->add_option("--margin", o->fit.margin, "Gap between garment and body aimed at, metres")
       ->check(CLI::Range(0.0, 0.05))->capture_default_str();
+  cmd->add_option("--sleeve-weight", o->fit.sleeve_weight,
+                  "Weight of the arms-into-sleeves term (0: off; docs/BODY.md)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  cmd->add_option("--shape-prior", o->fit.shape_prior, "Weight of the shape prior (docs/BODY.md)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   cmd->add_flag("!--no-pose", o->fit.fit_pose, "Keep the body's pose (rigid + shape only)");
   cmd->add_flag("!--no-shape", o->fit.fit_shape, "Keep the body's shape (rigid + pose only)");
   cmd->callback([o, garment, out] {

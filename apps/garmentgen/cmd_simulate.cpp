@@ -24,6 +24,9 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--fps", a->drape.fps, "Frames per second")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--substeps", a->drape.cloth.substeps, "Solver substeps per frame")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--limit-iterations", a->drape.cloth.limit_iterations,
+                  "Rounds of (strain limit, body projection) per substep after the collision pass")
+      ->check(CLI::Range(0, 1000));
   cmd->add_flag("--until-static", a->drape.until_static,
                 "Stop once fewer than 1.5% of the vertices move more than 0.3 mm in a frame");
   cmd->add_option("--units", a->units,

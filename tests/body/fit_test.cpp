@@ -52,6 +52,16 @@ class CoarseBody : public PosableBody {
     reshape(b_, s, V, J);
     return pose_vertices(V, J, b_.skeleton.parents, b_.W, pose);
   }
+  MatX3d joints(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const override {
+    BodyShape s = b_.shape;
+    s.chest_girth = shape[0];
+    s.waist_girth = shape[1];
+    MatX3d V, J;
+    reshape(b_, s, V, J);
+    std::vector<Eigen::Matrix3d> R;
+    for (const auto& r : pose) R.push_back(rodrigues(r));
+    return posed_joints(forward_kinematics(J, b_.skeleton.parents, R));
+  }
   const ParametricBody& body() const { return b_; }
 
  private:
@@ -174,6 +184,148 @@ TEST(Fit, JointLimitsKeepTheSpineFromTwisting) {
   const double twist_limited = limited.pose[static_cast<size_t>(spine)].y() + limited.pose[static_cast<size_t>(chest)].y();
   EXPECT_GT(twist_free, ls.hi.y() + lc.hi.y() + 5 * kDeg);
   EXPECT_LE(twist_limited, ls.hi.y() + lc.hi.y() + 1e-9);
+}
+
+// A top with loose short sleeves made on the posed body: faces of the body between the hips and
+// the neck, without the forearms and hands (the sleeves end about the elbows); the torso 6 mm
+// outside the body, the sleeves `sleeve_offset` outside (wider than the fit's robust scale, so
+// their surface hardly tells the Chamfer term where the arm is).
+TriMesh loose_sleeved_top(const CoarseBody& body, const MatX3d& W, double sleeve_offset) {
+  const MatX3i& F = body.faces();
+  const MatX3d N = normals(W, F);
+  const Skeleton& sk = body.skeleton();
+  const Eigen::MatrixXd& Wt = body.body().W;
+  const double y0 = W.col(1).minCoeff(), h = W.col(1).maxCoeff() - y0;
+  auto weight = [&](int v, std::initializer_list<const char*> names) {
+    double s = 0;
+    for (const char* n : names) s += Wt(v, sk.find(n));
+    return s;
+  };
+  std::vector<char> keep(static_cast<size_t>(W.rows()));
+  for (int v = 0; v < W.rows(); ++v) {
+    const double y = (W(v, 1) - y0) / h;
+    keep[static_cast<size_t>(v)] =
+        y > 0.55 && y < 0.86 &&
+        weight(v, {"left_elbow", "left_wrist", "right_elbow", "right_wrist"}) < 0.5;
+  }
+  std::vector<Eigen::Vector3i> faces;
+  for (int f = 0; f < F.rows(); ++f) {
+    if (keep[static_cast<size_t>(F(f, 0))] && keep[static_cast<size_t>(F(f, 1))] && keep[static_cast<size_t>(F(f, 2))]) {
+      faces.push_back(F.row(f).transpose());
+    }
+  }
+  TriMesh m;
+  m.V = W;
+  for (int v = 0; v < W.rows(); ++v) {
+    const double arm = weight(v, {"left_shoulder", "right_shoulder"});
+    m.V.row(v) += (arm > 0.5 ? sleeve_offset : 0.006) * N.row(v);
+  }
+  m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t k = 0; k < faces.size(); ++k) m.F.row(static_cast<Eigen::Index>(k)) = faces[k].transpose();
+  // Drop the vertices no face uses.
+  std::vector<int> map(static_cast<size_t>(W.rows()), -1);
+  int n = 0;
+  for (int f = 0; f < m.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      int& id = map[static_cast<size_t>(m.F(f, k))];
+      if (id < 0) id = n++;
+    }
+  }
+  MatX3d V(n, 3);
+  for (int v = 0; v < W.rows(); ++v) {
+    if (map[static_cast<size_t>(v)] >= 0) V.row(map[static_cast<size_t>(v)]) = m.V.row(v);
+  }
+  for (int f = 0; f < m.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) m.F(f, k) = map[static_cast<size_t>(m.F(f, k))];
+  }
+  m.V = V;
+  return m;
+}
+
+TEST(Fit, ArmsGoIntoTheSleevesAtTheirAngle) {
+  // The truth: the left arm raised 22 degrees, the right 16 degrees from the A-pose. The sleeves
+  // are loose (5 cm off the arm), so the Chamfer term alone leaves the arms near the A-pose; the
+  // sleeve term puts them through the sleeve openings along the sleeves.
+  const CoarseBody& body = coarse_body();
+  const Skeleton& sk = body.skeleton();
+  std::vector<Eigen::Vector3d> pose(static_cast<size_t>(sk.num_joints()), Eigen::Vector3d::Zero());
+  pose[static_cast<size_t>(sk.find("left_shoulder"))] = Eigen::Vector3d(0, 0, 22 * kDeg);
+  pose[static_cast<size_t>(sk.find("right_shoulder"))] = Eigen::Vector3d(0, 0, -16 * kDeg);
+  const MatX3d W = body.vertices(body.shape_start(), pose);
+  const TriMesh top = loose_sleeved_top(body, W, 0.05);
+  const auto sleeves = find_sleeves(top.V, top.F);
+  ASSERT_EQ(sleeves.size(), 2u);
+  EXPECT_TRUE(sleeves[0].left);
+  EXPECT_FALSE(sleeves[1].left);
+  for (const auto& s : sleeves) EXPECT_TRUE(s.sleeve);
+
+  FitOptions o;
+  o.rigid_iterations = 6;
+  o.pose_shape_iterations = 10;
+  o.penetration_iterations = 2;
+  o.fit_shape = false;
+  const FitResult r = fit_body(body, top.V, top.F, o);
+  ASSERT_EQ(r.sleeves.size(), 2u);
+  const auto jz = [&](const FitResult& f, const char* n) { return f.pose[static_cast<size_t>(sk.find(n))].z(); };
+  EXPECT_NEAR(jz(r, "left_shoulder"), 22 * kDeg, 4 * kDeg);
+  EXPECT_NEAR(jz(r, "right_shoulder"), -16 * kDeg, 4 * kDeg);
+  for (const auto& s : r.sleeves) {
+    EXPECT_GT(s.distance_before, 0.03) << s.side;  // the A-pose arm misses the opening's centre
+    EXPECT_LT(s.distance_after, 0.015) << s.side;
+  }
+  ASSERT_GE(r.stages.size(), 3u);
+  EXPECT_EQ(r.stages[2].name, "sleeves");
+
+  // Without the sleeve term the same fit leaves at least one arm far from its sleeve's angle.
+  o.sleeve_weight = 0;
+  const FitResult chamfer = fit_body(body, top.V, top.F, o);
+  EXPECT_TRUE(chamfer.sleeves.empty());
+  const double err = std::max(std::abs(jz(chamfer, "left_shoulder") - 22 * kDeg),
+                              std::abs(jz(chamfer, "right_shoulder") + 16 * kDeg));
+  EXPECT_GT(err, 8 * kDeg);
+}
+
+// The coarse body with its neck free as well.
+class CoarseBodyWithNeck : public CoarseBody {
+ public:
+  std::vector<int> fit_joints() const override {
+    std::vector<int> j = CoarseBody::fit_joints();
+    j.push_back(skeleton().find("neck"));
+    return j;
+  }
+};
+
+TEST(Fit, NeckStaysNearUpright) {
+  // A garment barely touches the neck, and a narrow neck opening pulled the head of a generated
+  // T-shirt's body 25 degrees forward and 20 sideways. A hood-like top made on a body whose neck
+  // leans 30 degrees forward and 25 sideways: the fit keeps the neck within its limits.
+  static const CoarseBodyWithNeck body;
+  const Skeleton& sk = body.skeleton();
+  std::vector<Eigen::Vector3d> pose(static_cast<size_t>(sk.num_joints()), Eigen::Vector3d::Zero());
+  const int neck = sk.find("neck");
+  pose[static_cast<size_t>(neck)] = Eigen::Vector3d(30 * kDeg, 0, 25 * kDeg);
+  const MatX3d W = body.vertices(body.shape_start(), pose);
+  const MatX3d N = normals(W, body.faces());
+  const double y0 = W.col(1).minCoeff(), h = W.col(1).maxCoeff() - y0;
+  std::vector<int> keep;
+  for (int i = 0; i < W.rows(); ++i) {
+    if (W(i, 1) > y0 + 0.6 * h) keep.push_back(i);
+  }
+  MatX3d G(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t k = 0; k < keep.size(); ++k) G.row(static_cast<Eigen::Index>(k)) = W.row(keep[k]) + 0.006 * N.row(keep[k]);
+  FitOptions o;
+  o.rigid_iterations = 6;
+  o.pose_shape_iterations = 12;
+  o.penetration_iterations = 1;
+  o.fit_shape = false;
+  const FitResult limited = fit_body(body, G, MatX3i(), o);
+  const JointLimit l = joint_limit("neck");
+  EXPECT_LE(l.hi.maxCoeff(), 12 * kDeg);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(limited.pose[static_cast<size_t>(neck)][k]), l.hi[k] + 1e-9) << k;
+  // Without the limits the fit follows the leaning head well past them.
+  o.joint_limits = false;
+  const FitResult free = fit_body(body, G, MatX3i(), o);
+  EXPECT_GT(free.pose[static_cast<size_t>(neck)].norm(), l.hi.norm() + 5 * kDeg);
 }
 
 TEST(Fit, PlainMeshBodyInCentimetresIsPlacedAndScaled) {

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numbers>
+#include <array>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -141,14 +143,49 @@ class Problem {
     }
     return cache_;
   }
-  MatX3d world(const VectorXd& x) const {
+  MatX3d world(const VectorXd& x) const { return to_world(x, rest(x)); }
+  // Rest-frame points P (#P by 3) placed by the rigid unknowns of x.
+  MatX3d to_world(const VectorXd& x, const MatX3d& P) const {
     const double s = std::exp(x[0]);
     const Eigen::Matrix3d R = rodrigues(x.segment<3>(1));
-    MatX3d W = (s * rest(x) * R.transpose()).eval();
+    MatX3d W = (s * P * R.transpose()).eval();
     Vector3d t = x.segment<3>(4);
     if (anchored_) t -= s * R * anchor_;
     W.rowwise() += t.transpose();
     return W;
+  }
+
+  // The sleeve term: each sleeve opening's centre should lie on its arm's axis, the polyline
+  // shoulder -> elbow -> wrist -> end of the hand (the wrist-to-elbow direction, 35% of the
+  // forearm further: the hand reaches a cuff the wrist stops short of).
+  struct Arm {
+    std::array<Vector3d, 2> targets;  // the opening's centre and a point inside along the sleeve
+    int shoulder, elbow, wrist;
+  };
+  void set_sleeves(std::vector<Arm> arms) { arms_ = std::move(arms); }
+  const std::vector<Arm>& arms() const { return arms_; }
+  void use_sleeves(bool on) { sleeves_on_ = on && !arms_.empty() && o_.sleeve_weight > 0; }
+  std::vector<Vector3d> arm_axis(const MatX3d& Jw, const Arm& a) const {
+    const Vector3d sh = Jw.row(a.shoulder), el = Jw.row(a.elbow), wr = Jw.row(a.wrist);
+    return {sh, el, wr, wr + 0.35 * (wr - el)};
+  }
+  // 6 residuals per arm: each target minus its closest point on the arm's axis.
+  VectorXd sleeve_residuals(const VectorXd& x) const {
+    VectorXd r = VectorXd::Zero(6 * static_cast<Eigen::Index>(arms_.size()));
+    if (arms_.empty()) return r;
+    const MatX3d Jw = to_world(x, body_.joints(x.segment(7, S_), pose(x)));
+    for (size_t k = 0; k < arms_.size(); ++k) {
+      const auto axis = arm_axis(Jw, arms_[k]);
+      for (int t = 0; t < 2; ++t) {
+        Vector3d q;
+        distance_to_polyline(arms_[k].targets[static_cast<size_t>(t)], axis, &q);
+        r.segment<3>(6 * static_cast<Eigen::Index>(k) + 3 * t) = arms_[k].targets[static_cast<size_t>(t)] - q;
+      }
+    }
+    return r;
+  }
+  double sleeve_energy(const VectorXd& x) const {
+    return sleeves_on_ ? o_.sleeve_weight * sleeve_residuals(x).squaredNorm() : 0.0;
   }
   // From now on the translation unknowns are where the rest-frame point `a` lands, so a change of
   // scale scales the body about that point (e.g. its shoulders) instead of about its soles.
@@ -200,7 +237,7 @@ class Problem {
     const MatX3d W = world(x);
     Correspondence c = correspond(W, body_.faces(), G_);
     const VectorXd r = (signed_distances(W, c, G_).array() - o_.margin).matrix();
-    const double e = data_energy(r, penetration) + prior(x);
+    const double e = data_energy(r, penetration) + prior(x) + sleeve_energy(x);
     if (corr) *corr = std::move(c);
     if (res) *res = r;
     return e;
@@ -237,6 +274,19 @@ class Problem {
     }
     Eigen::MatrixXd H = J.transpose() * w.asDiagonal() * J;
     VectorXd grad = J.transpose() * (w.array() * r.array()).matrix();
+    if (sleeves_on_) {
+      // The sleeve residuals, Gauss-Newton with the same forward differences.
+      const VectorXd rs = sleeve_residuals(x);
+      Eigen::MatrixXd Js(rs.size(), m);
+      for (int k = 0; k < m; ++k) {
+        VectorXd xh = x;
+        const double h = 1e-5;
+        xh[active[static_cast<size_t>(k)]] += h;
+        Js.col(k) = (sleeve_residuals(xh) - rs) / h;
+      }
+      H += o_.sleeve_weight * Js.transpose() * Js;
+      grad += o_.sleeve_weight * Js.transpose() * rs;
+    }
     // Priors (quadratic, exact).
     for (int k = 0; k < m; ++k) {
       const int i = active[static_cast<size_t>(k)];
@@ -283,6 +333,8 @@ class Problem {
   double log_scale_lo_ = -1e9, log_scale_hi_ = 1e9;
   Vector3d anchor_ = Vector3d::Zero();
   bool anchored_ = false;
+  std::vector<Arm> arms_;
+  bool sleeves_on_ = false;
   mutable MatX3d cache_;
   mutable VectorXd cache_key_;
   mutable bool cache_valid_ = false;
@@ -321,6 +373,77 @@ WornAt worn_at(const MatX3d& G, const MatX3i& F) {
 }
 
 }  // namespace
+
+double distance_to_polyline(const Vector3d& p, const std::vector<Vector3d>& points, Vector3d* closest) {
+  Vector3d best = points.front();
+  double best_d = (p - best).norm();
+  for (size_t i = 0; i + 1 < points.size(); ++i) {
+    const Vector3d a = points[i], ab = points[i + 1] - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Vector3d q = a + t * ab;
+    const double d = (p - q).norm();
+    if (d < best_d) best_d = d, best = q;
+  }
+  if (closest) *closest = best;
+  return best_d;
+}
+
+std::vector<SleeveOpening> find_sleeves(const Eigen::Ref<const MatX3d>& V_in, const Eigen::Ref<const MatX3i>& F_in,
+                                        double min_radius) {
+  const MatX3d V = V_in;
+  const MatX3i F = F_in;
+  std::vector<SleeveOpening> out;
+  if (F.rows() == 0 || V.rows() == 0) return out;
+  const auto loops = boundary_loops(V, F);
+  struct Loop {
+    Vector3d c;
+    const BoundaryLoop* l;
+  };
+  std::vector<Loop> ls;
+  for (const auto& l : loops) {
+    if (l.vertices.size() < 3) continue;
+    Vector3d c = Vector3d::Zero();
+    for (int v : l.vertices) c += V.row(v).transpose();
+    ls.push_back({c / static_cast<double>(l.vertices.size()), &l});
+  }
+  // The neck (highest) and the hem (lowest) are never sleeves.
+  if (ls.size() < 3) return out;
+  std::sort(ls.begin(), ls.end(), [](const Loop& a, const Loop& b) { return a.c.y() < b.c.y(); });
+  const double xlo = V.col(0).minCoeff(), xhi = V.col(0).maxCoeff();
+  const double ylo = V.col(1).minCoeff(), yhi = V.col(1).maxCoeff();
+  const double xm = 0.5 * (xlo + xhi), width = xhi - xlo, ymid = 0.5 * (ylo + yhi);
+  // Openings no wider than a wrist (a collapsed slit) cannot take an arm.
+  auto radius = [&](const Loop& l) { return std::sqrt(polygon_vector_area(V, l.l->vertices).norm() / std::numbers::pi); };
+  const double neck_half = 0.5 * (ls.back().l ? [&] {
+    double lo = 1e300, hi = -1e300;
+    for (int v : ls.back().l->vertices) lo = std::min(lo, V(v, 0)), hi = std::max(hi, V(v, 0));
+    return hi - lo;
+  }() : 0.0);
+  const Loop* best[2] = {nullptr, nullptr};  // right, left
+  for (size_t i = 1; i + 1 < ls.size(); ++i) {
+    const Loop& l = ls[i];
+    const double lateral = std::abs(l.c.x() - xm);
+    if (l.c.y() < ymid || lateral <= std::max(neck_half, 0.1 * width) || radius(l) < min_radius) continue;
+    const int side = l.c.x() > xm ? 1 : 0;
+    if (!best[side] || std::abs(l.c.x() - xm) > std::abs(best[side]->c.x() - xm)) best[side] = &l;
+  }
+  for (int side : {1, 0}) {
+    if (!best[side]) continue;
+    SleeveOpening s;
+    s.left = side == 1;
+    s.centre = best[side]->c;
+    const Vector3d va = polygon_vector_area(V, best[side]->l->vertices);
+    s.radius = std::sqrt(va.norm() / std::numbers::pi);
+    // A sleeve reaches past the torso; an armhole (sleeveless) sits at its side.
+    s.sleeve = std::abs(s.centre.x() - xm) > 0.25 * width;
+    if (va.norm() > 0) s.inward = va.normalized();
+    if (s.inward.x() * (xm - s.centre.x()) < 0) s.inward = -s.inward;  // toward the garment's middle
+    s.rim = best[side]->l->vertices;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
 
 FitMeasure measure_fit(const Eigen::Ref<const MatX3d>& body_V, const Eigen::Ref<const MatX3i>& body_F,
                        const Eigen::Ref<const MatX3d>& garment_V) {
@@ -416,6 +539,43 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
     res.stages.push_back(st);
   };
   run_stage("rigid", rigid, o.rigid_iterations, false);
+  // The arms into the sleeves: the sleeve term over the arm joints alone first (the Chamfer term
+  // alone lets an arm leave through a side seam, or rise into a wide sleeve's top), then with
+  // everything else in the stages after.
+  if (worn == WornAt::shoulders && o.sleeve_weight > 0 && o.fit_pose) {
+    std::vector<Problem::Arm> arms;
+    const auto& sk = body.skeleton();
+    for (const SleeveOpening& so : find_sleeves(G, garment_F)) {
+      const std::string side = so.left ? "left" : "right";
+      const int sh = sk.find(side + "_shoulder"), el = sk.find(side + "_elbow"), wr = sk.find(side + "_wrist");
+      if (sh < 0 || el < 0 || wr < 0) continue;
+      // A sleeve also gives the arm its direction (a point one opening radius inside it); an
+      // armhole only the point the arm passes through.
+      arms.push_back({{so.centre, so.sleeve ? Vector3d(so.centre + so.radius * so.inward) : so.centre}, sh, el, wr});
+      FitResult::SleeveFit sf;
+      sf.side = side;
+      sf.centre = so.centre;
+      res.sleeves.push_back(sf);
+    }
+    if (!arms.empty() && body.joints(pb.x0().segment(7, pb.S_), pb.pose(pb.x0())).rows() > 0) {
+      pb.set_sleeves(std::move(arms));
+      pb.use_sleeves(true);
+      const VectorXd r0 = pb.sleeve_residuals(x);
+      for (size_t k = 0; k < res.sleeves.size(); ++k) {
+        res.sleeves[k].distance_before = r0.segment<3>(6 * static_cast<Eigen::Index>(k)).norm();
+      }
+      std::vector<int> arm_unknowns;
+      for (size_t k = 0; k < pb.joints_.size(); ++k) {
+        const std::string& n = body.skeleton().names[static_cast<size_t>(pb.joints_[k])];
+        if (n.find("shoulder") != std::string::npos || n.find("elbow") != std::string::npos) {
+          for (int c = 0; c < 3; ++c) arm_unknowns.push_back(pb.pose_begin() + 3 * static_cast<int>(k) + c);
+        }
+      }
+      if (!arm_unknowns.empty()) run_stage("sleeves", arm_unknowns, o.pose_shape_iterations, false);
+    } else {
+      res.sleeves.clear();
+    }
+  }
   std::vector<int> all = rigid;
   if (o.fit_shape) {
     for (int k = 0; k < pb.S_; ++k) all.push_back(7 + k);
@@ -440,6 +600,12 @@ FitResult fit_body(const PosableBody& body, const Eigen::Ref<const MatX3d>& garm
     run_stage("penetration", all, o.penetration_iterations, true);
   }
 
+  if (!res.sleeves.empty()) {
+    const VectorXd r1 = pb.sleeve_residuals(x);
+    for (size_t k = 0; k < res.sleeves.size(); ++k) {
+      res.sleeves[k].distance_after = r1.segment<3>(6 * static_cast<Eigen::Index>(k)).norm();
+    }
+  }
   res.placement = worn == WornAt::shoulders ? "shoulders" : worn == WornAt::waist ? "waist" : "best of shoulders and waist";
   res.V = pb.world(x);
   res.F = body.faces();

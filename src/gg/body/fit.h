@@ -36,6 +36,13 @@ struct FitOptions {
   // pose only, the scale about the point the garment was placed at, so the placement found by
   // the Chamfer stages is kept).
   bool penetration_moves_rigid = false;
+  // Weight (1/m^2, against the mean data residual^2) of the sleeve term: each sleeve opening's
+  // centre (a lateral opening of a top or dress, see find_sleeves) and the point one opening
+  // radius inside it along the opening's normal should lie on its arm's axis (shoulder, elbow,
+  // wrist joints and the hand beyond), so the arms go into the sleeves along them instead of
+  // leaving through the side seams or poking through a sleeve's top. Used from the `sleeves` stage (arm joints only, before
+  // pose_shape) on; 0 turns it off. Needs a body with joints (not a plain mesh).
+  double sleeve_weight = 1.0;
   bool fit_pose = true;
   bool fit_shape = true;
   // Called once per iteration: stage name, iteration (1-based), iterations of the stage, energy.
@@ -51,7 +58,7 @@ struct FitMeasure {
 };
 
 struct FitStage {
-  std::string name;  // "initial", "rigid", "pose_shape", "penetration"
+  std::string name;  // "initial", "rigid", "sleeves" (when the garment has sleeves), "pose_shape", "penetration"
   FitMeasure before, after;
   double energy_before = 0, energy_after = 0;
   int iterations = 0;
@@ -71,7 +78,40 @@ struct FitResult {
   // the garment below it: tops, dresses), "waist" (skirts, trousers) or, for closed meshes,
   // "best of shoulders and waist".
   std::string placement;
+  // The sleeve openings the arms were aligned with, and how far (m) each opening's centre is
+  // from its arm's axis at the end.
+  struct SleeveFit {
+    std::string side;  // "left" (+x) or "right"
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double distance_before = 0, distance_after = 0;  // before the sleeves stage, at the end
+  };
+  std::vector<SleeveFit> sleeves;
 };
+
+// A sleeve opening of a garment and the arm that should go through it.
+struct SleeveOpening {
+  bool left = true;                                  // on the garment's +x side (the body's left)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // centroid of the opening's rim
+  // Unit normal of the opening (its vector area's direction) pointing into the garment: the
+  // sleeve's direction at its opening.
+  Eigen::Vector3d inward = Eigen::Vector3d::UnitX();
+  double radius = 0;                                 // sqrt(area / pi) of the opening (m)
+  bool sleeve = true;                                // a sleeve (past the torso), not an armhole
+  std::vector<int> rim;                              // its vertices
+};
+
+// The sleeve openings and armholes of a garment worn from the shoulders: boundary loops other
+// than the highest (the neck) and the lowest (the hem), in the upper half of the garment, whose
+// centre lies beyond the neck opening's half width and a tenth of the garment's width from its
+// middle, and whose radius sqrt(area / pi) is at least min_radius (a collapsed slit takes no
+// arm); at most one per side (the most lateral). Openings more than a quarter of the width out
+// are sleeves, the others armholes. V: #V by 3 (m, Y up, facing +Z), F: #F by 3.
+std::vector<SleeveOpening> find_sleeves(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
+                                        double min_radius = 0.03);
+
+// Distance from p to a polyline through `points` (at least one point).
+double distance_to_polyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& points,
+                            Eigen::Vector3d* closest = nullptr);
 
 // garment_V: #G by 3 garment vertices in metres (welded), garment_F its faces (its openings decide
 // the initial placement; may be empty).

@@ -54,7 +54,7 @@ nlohmann::json fit_garment(const TriMesh& garment, const std::string& garment_na
   const auto body = load_body(o.body, o.body_units);
 
   FitOptions fo = o.fit;
-  Progress progress("fit", o.fit.rigid_iterations + o.fit.pose_shape_iterations + o.fit.penetration_iterations);
+  Progress progress("fit", o.fit.rigid_iterations + 2 * o.fit.pose_shape_iterations + o.fit.penetration_iterations);
   int offset = 0;
   std::string last_stage;
   int last_total = 0;
@@ -84,7 +84,7 @@ nlohmann::json fit_garment(const TriMesh& garment, const std::string& garment_na
                {"file", "body.obj"}, {"frame", "garment's frame and units"}};
   j["options"] = {{"margin_m", o.fit.margin}, {"robust_scale_m", o.fit.robust_scale},
                   {"fit_pose", o.fit.fit_pose}, {"fit_shape", o.fit.fit_shape},
-                  {"penetration_weight", o.fit.penetration_weight}};
+                  {"penetration_weight", o.fit.penetration_weight}, {"sleeve_weight", o.fit.sleeve_weight}};
   for (const FitStage& s : r.stages) {
     j["stages"].push_back({{"name", s.name}, {"iterations", s.iterations}, {"seconds", s.seconds},
                            {"energy_before", s.energy_before}, {"energy_after", s.energy_after},
@@ -114,6 +114,14 @@ nlohmann::json fit_garment(const TriMesh& garment, const std::string& garment_na
   }
   j["parameters"] = p;
   j["placement"] = r.placement;
+  j["sleeves"] = nlohmann::json::array();
+  for (const auto& sf : r.sleeves) {
+    // The opening's centre in the garment's frame and units; distances in metres.
+    j["sleeves"].push_back({{"side", sf.side},
+                            {"opening_centre", {sf.centre.x() / mpu, sf.centre.y() / mpu, sf.centre.z() / mpu}},
+                            {"axis_distance_before_m", sf.distance_before},
+                            {"axis_distance_after_m", sf.distance_after}});
+  }
   return j;
 }
 

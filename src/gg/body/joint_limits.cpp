@@ -25,7 +25,9 @@ JointLimit joint_limit(std::string_view name) {
   // The spine segments: a little bend, hardly any twist (ranges of one vertebral segment group,
   // well inside what a standing person shows), held firmly at rest.
   if (name == "chest" || name.substr(0, 5) == "spine") return deg(15, 8, 10, 20);
-  if (name == "neck" || name == "head") return deg(25, 25, 20, 5);
+  // Neck and head: a garment barely touches them (a collar at most), so they stay near upright;
+  // with 25/25/20 degrees a generated T-shirt's narrow neck opening tipped the head to its limits.
+  if (name == "neck" || name == "head") return deg(10, 10, 8, 20);
   if (ends_with(name, "_clavicle") || ends_with(name, "_collar")) return deg(15, 15, 15, 5);
   // Legs: a standing stance (a long top or a dress would otherwise spread them into its hem).
   if (ends_with(name, "_shoulder")) return deg(70, 70, 80, 1);

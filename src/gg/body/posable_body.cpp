@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "gg/body/body_shape.h"
+#include "gg/body/lbs.h"
 #include "gg/body/parametric_body.h"
 #include "gg/body/smpl_model.h"
 #include "gg/core/errors.h"
@@ -63,6 +64,16 @@ class ParametricPosable : public PosableBody {
     reshape(b_, shape_from_vector(x), V, J);
     return pose_vertices(V, J, b_.skeleton.parents, b_.W, pose);
   }
+  MatX3d joints(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const override {
+    auto x = shape_to_vector(b_.shape);
+    for (size_t k = 0; k < free_.size(); ++k) x[static_cast<size_t>(free_[k])] = shape[static_cast<Eigen::Index>(k)];
+    // The joints depend on the shape's skeleton only (no surface is placed).
+    const BodyImplicit target(shape_from_vector(x), b_.calibration);
+    std::vector<Eigen::Matrix3d> R;
+    R.reserve(pose.size());
+    for (const auto& r : pose) R.push_back(rodrigues(r));
+    return posed_joints(forward_kinematics(target.skeleton().J, b_.skeleton.parents, R));
+  }
   const ParametricBody& body() const { return b_; }
 
  private:
@@ -109,6 +120,9 @@ class SmplPosable : public PosableBody {
   MatX3d vertices(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const override {
     return smpl_forward(m_, shape, pose).V;
   }
+  MatX3d joints(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const override {
+    return smpl_forward(m_, shape, pose).J;
+  }
 
  private:
   SmplModel m_;
@@ -129,6 +143,7 @@ class MeshPosable : public PosableBody {
   const Skeleton& skeleton() const override { return sk_; }
   std::vector<int> fit_joints() const override { return {}; }
   MatX3d vertices(const Eigen::VectorXd&, const std::vector<Eigen::Vector3d>&) const override { return V_; }
+  MatX3d joints(const Eigen::VectorXd&, const std::vector<Eigen::Vector3d>&) const override { return MatX3d(0, 3); }
 
  private:
   MatX3d V_;

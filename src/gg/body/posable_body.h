@@ -32,6 +32,11 @@ class PosableBody {
   virtual std::vector<int> fit_joints() const = 0;
   // #V by 3 vertices in metres for a shape vector and #J rotations.
   virtual MatX3d vertices(const Eigen::VectorXd& shape, const std::vector<Eigen::Vector3d>& pose) const = 0;
+  // #J by 3 posed joint positions (metres, the frame of vertices()) for the same arguments; a
+  // plain mesh has none (0 by 3, also the default for bodies that do not say).
+  virtual MatX3d joints(const Eigen::VectorXd& /*shape*/, const std::vector<Eigen::Vector3d>& /*pose*/) const {
+    return MatX3d(0, 3);
+  }
 };
 
 // "default" (garmentgen's body, A-pose), FILE.npz (SMPL-family model) or any mesh file

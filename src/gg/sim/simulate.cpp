@@ -165,6 +165,8 @@ SimulateSummary run_simulate(const SimulateOptions& o) {
                    {"friction", c.friction},
                    {"self_collision", c.self_collision},
                    {"substeps", c.substeps},
+                   {"stretch_iterations", c.stretch_iterations},
+                   {"limit_iterations", c.limit_iterations},
                    {"sdf_cell_m", c.sdf_cell}};
     j["setup_ms"] = r.setup_ms;
     j["dressing"] = {{"frames", r.dressing_frames}, {"inset_m", r.dressing_inset},
