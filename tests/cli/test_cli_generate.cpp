@@ -163,7 +163,13 @@ TEST(CliGenerate, BodyDefaultFitsAPlausibleBodyAndDrapesTheGarmentOnIt) {
   EXPECT_GT(drape["dressing"]["inset_m"].get<double>(), 0.0);
   EXPECT_LT(drape["penetrating_fraction"].get<double>(), 0.02);
   EXPECT_LT(drape["final"]["mean_strain"].get<double>(), 0.03);
-  EXPECT_LT(drape["final"]["max_strain"].get<double>(), 0.95);  // measured 0.81; was 1.06
+  // The bar is 0.15; not met on this garment yet (measured 0.29 with the arms in the
+  // sleeves; 0.81 before, 1.06 before that). docs/SIMULATE.md says where the rest comes from.
+  EXPECT_LT(drape["final"]["max_strain"].get<double>(), 0.40);
+  // The arms went into both sleeves: each opening's centre ends near its arm's axis.
+  const auto& sleeves = body["fit"]["sleeves"];
+  ASSERT_EQ(sleeves.size(), 2u);
+  for (const auto& s : sleeves) EXPECT_LT(s["axis_distance_after_m"].get<double>(), 0.02) << s.dump();
   const gg::TriMesh garment = gg::read_mesh(d / "out" / "garment.obj");
   const gg::TriMesh draped = gg::read_mesh(d / "out" / "draped.obj");
   ASSERT_EQ(draped.V.rows(), garment.V.rows());
