@@ -5,6 +5,7 @@
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/deform/deform.h"
+#include "gg/deform/deform_config.h"
 #include "gg/deform/losses/chamfer_term.h"
 #include "gg/deform/losses/render_terms.h"
 #include "gg/mesh/garment_shapes.h"
@@ -134,3 +135,29 @@ TEST(CoarseToFine, DeformationSwitchesToFullSizeViewsWhenItConverges) {
 }
 
 }  // namespace
+
+TEST(CoarseToFine, GuideSamplesByTemplateSizeFollowTheVertexCount) {
+  // guide_resample_every = -1: fresh guide samples every iteration for a template with more
+  // vertices than guide samples, one fixed set otherwise.
+  gg::set_verbosity(gg::Verbosity::kQuiet);
+  const gg::TriMesh templ = gg::make_tshirt_mesh({.edge_length = 0.06});
+  const gg::TriMesh guide = gg::make_dress_guide_mesh();
+  auto run = [&](int guide_samples, int every) {
+    gg::DeformConfig c;
+    c.iterations = 12;
+    c.mesh_samples = 300;
+    c.guide_samples = guide_samples;
+    c.guide_resample_every = every;
+    c.views = 1;
+    c.view_size = 32;
+    c.stop_window = 0;
+    return gg::deform_to_guide(templ, guide, c).V;
+  };
+  const int few = int(templ.V.rows()) / 2, many = int(templ.V.rows()) * 2;
+  EXPECT_EQ(run(few, -1), run(few, 1));
+  EXPECT_NE(run(few, -1), run(few, 0));
+  EXPECT_EQ(run(many, -1), run(many, 0));
+  EXPECT_NE(run(many, -1), run(many, 1));
+  EXPECT_EQ(gg::deform_config_from_json({{"guide_resample_every", -1}}, "test").guide_resample_every, -1);
+  EXPECT_THROW(gg::deform_config_from_json({{"guide_resample_every", -2}}, "test"), gg::InvalidInputError);
+}

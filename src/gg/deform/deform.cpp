@@ -129,8 +129,12 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
   if (cfg.protect_openings && !loops.empty()) {
     protected_faces = rim_faces(int(V0.rows()), F, loops, 2);
   }
+  // -1: a fixed set of guide samples holds a template with more vertices than samples to a worse
+  // fit (43K-face T-shirt IoU 0.957 against 0.971 with fresh ones, docs/PERFORMANCE.md).
+  const int guide_resample_every =
+      cfg.guide_resample_every >= 0 ? cfg.guide_resample_every : (V0.rows() > cfg.guide_samples ? 1 : 0);
   objective.add(std::make_unique<ChamferTerm>(
-      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples, cfg.guide_resample_every,
+      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples, guide_resample_every,
                                   cfg.mesh_resample_every}, std::move(protected_faces)));
   objective.add(std::make_unique<LaplacianLoss>(V0, F));
   objective.add(std::make_unique<TriangleLoss>(V0, F));

@@ -140,10 +140,10 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
   if (c.embed_every < 1) throw InvalidInputError(fmt::format("{}: embed_every must be >= 1", source));
   if (c.conf_rest_every < 0)
     throw InvalidInputError(fmt::format("{}: conf_rest_every must be >= 0", source));
-  if (c.guide_resample_every < 0 || c.mesh_resample_every < 1 ||
+  if (c.guide_resample_every < -1 || c.mesh_resample_every < 1 ||
       (c.coarse_view_size != 0 && c.coarse_view_size < 16))
     throw InvalidInputError(fmt::format(
-        "{}: need guide_resample_every >= 0, mesh_resample_every >= 1 and coarse_view_size 0 or >= 16", source));
+        "{}: need guide_resample_every >= -1 (-1: by template size), mesh_resample_every >= 1 and coarse_view_size 0 or >= 16", source));
   if (c.stop_window < 0 || c.stop_min_iterations < 0 || c.cd_decay_length < 0 ||
       !(c.stop_rel_change >= 0.0) || !(c.stop_iou_change >= 0.0))
     throw InvalidInputError(fmt::format(

@@ -17,7 +17,8 @@ struct DeformConfig {
   double learning_rate = 5e-3;  // Adam step on the Jacobians and the translation
   int mesh_samples = 8000;      // surface samples on the deformed mesh
   int guide_samples = 8000;     // surface samples on the guide, resampled every
-  int guide_resample_every = 1; // ... this many iterations (0: drawn once, one KD-tree per run)
+  int guide_resample_every = 1; // ... this many iterations (0: drawn once, one KD-tree per run;
+                                // -1: 1 when the template has more vertices than guide_samples, else 0)
   int mesh_resample_every = 1;  // mesh samples (face, barycentrics) redrawn every this many iterations
   std::uint64_t seed = 1;
 

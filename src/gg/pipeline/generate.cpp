@@ -53,10 +53,9 @@ DeformConfig GenerateOptions::default_generate_config() {
   c.stop_window = 50;
   // With the stop on, coarse_view_size (128^2 views until the first convergence) applies. The
   // guide's samples are drawn once (the garment's stay fresh every iteration: holding them for
-  // 10 cost IoU). On templates with more vertices than guide samples, fresh guide samples
-  // (`"guide_resample_every": 1`) fit better: 43K-face T-shirt IoU 0.971 against 0.957
-  // (docs/PERFORMANCE.md, third round).
-  c.guide_resample_every = 0;
+  // 10 cost IoU), except on templates with more vertices than guide samples, where fresh guide
+  // samples fit better: 43K-face T-shirt IoU 0.971 against 0.957 (docs/PERFORMANCE.md, third round).
+  c.guide_resample_every = -1;
   return c;
 }
 
