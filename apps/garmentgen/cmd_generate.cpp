@@ -169,6 +169,10 @@ void register_generate(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 2400))
       ->needs(body);
+  cmd->add_option("--drape-substeps", a->o.drape_substeps, "With --body: cloth solver substeps per drape frame")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000))
+      ->needs(body);
   cmd->add_option("--template-units", a->o.template_units,
                   "Unit of the template file: m, dm, cm or mm (default: inferred from its size)");
   cmd->add_option("--garment-height", a->o.garment_height_m, "Height of the result in metres (overrides the template's size)")

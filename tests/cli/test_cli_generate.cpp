@@ -159,6 +159,7 @@ TEST(CliGenerate, BodyDefaultFitsAPlausibleBodyAndDrapesTheGarmentOnIt) {
   }
   // The drape: the garment started partly inside the body and was dressed onto it.
   const auto& drape = body["drape"];
+  EXPECT_EQ(drape["substeps"].get<int>(), 40);  // --drape-substeps' default
   EXPECT_GT(drape["dressing"]["initially_inside"].get<int>(), 0);
   EXPECT_GT(drape["dressing"]["inset_m"].get<double>(), 0.0);
   EXPECT_LT(drape["penetrating_fraction"].get<double>(), 0.02);
@@ -179,5 +180,12 @@ TEST(CliGenerate, BodyDefaultFitsAPlausibleBodyAndDrapesTheGarmentOnIt) {
   EXPECT_GT(top_y(draped), top_y(garment) - 0.1 * (top_y(garment) - garment.V.col(1).minCoeff()));
   EXPECT_TRUE(fs::exists(d / "out" / "body.obj"));
   EXPECT_TRUE(fs::exists(d / "out" / "renders" / "draped.png"));
+  // A substep count out of range is a usage error: one line, exit 2, no output folder.
+  const CliResult bad = run_cli("generate --quiet --image " + (d / "photo.png").string() +
+                                " --template tshirt --body default --drape-substeps 0 --out " + (d / "bad").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
+  EXPECT_NE(bad.out.find("--drape-substeps"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(d / "bad"));
   fs::remove_all(d);
 }

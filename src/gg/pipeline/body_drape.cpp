@@ -42,6 +42,7 @@ nlohmann::json fit_and_drape(const TriMesh& flat_garment, const fs::path& dir, c
   sim::DrapeOptions dop;
   dop.frames = o.frames;
   dop.fps = o.fps;
+  dop.cloth.substeps = o.substeps;
   // A short drape (the studio's) keeps half of its frames for gravity: the body grows back over
   // at most the other half (120 frames: the dressing's own 24).
   dop.dressing.frames = std::min(dop.dressing.frames, std::max(1, o.frames / 2));
@@ -64,7 +65,7 @@ nlohmann::json fit_and_drape(const TriMesh& flat_garment, const fs::path& dir, c
   write_mesh(body, dir / "body.obj", wo);
   fs::create_directories(dir / "renders");
   body::write_fit_picture(draped, body, dir / "renders" / "draped.png", 384);
-  report["drape"] = {{"frames", o.frames}, {"fps", o.fps}, {"final", frames.back()},
+  report["drape"] = {{"frames", o.frames}, {"fps", o.fps}, {"substeps", o.substeps}, {"final", frames.back()},
                      {"penetrating_fraction", static_cast<double>(st.penetrating) / static_cast<double>(G.rows())},
                      {"dressing", {{"inset_m", dr.dressing_inset}, {"frames", dr.dressing_frames},
                                    {"initially_inside", dr.initially_inside}}},

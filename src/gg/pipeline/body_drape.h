@@ -15,6 +15,9 @@ struct DrapeOptions {
   std::string body;          // "default", FILE.npz or a body mesh
   int frames = 120;          // frames simulated at `fps`
   double fps = 24.0;
+  // Solver substeps per frame. Twice the simulator's default: generated strap dresses ended at
+  // 22-31% max edge strain with 20 and at 10% with 40 (docs/SIMULATE.md), for about 1.6x the time.
+  int substeps = 40;
   // Metres front to back a garment needs to be worn. A shallower one (the procedural templates
   // lie flat, 0.14 m deep, against a body's 0.22-0.25 m) is given this depth first, Z scaled about
   // its centre, and then fitted and draped: fitted flat, the body is left inside it or shrunk off

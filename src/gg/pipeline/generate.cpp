@@ -508,6 +508,7 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
     DrapeOptions d;
     d.body = o.body;
     d.frames = o.drape_frames;
+    d.substeps = o.drape_substeps;
     report["body"] = fit_and_drape(garment, dir, d);
     body_seconds = seconds_since(t_body);
     written.insert(written.end(), {"draped.obj", "body.obj"});
@@ -573,6 +574,9 @@ void check_options(const GenerateOptions& o) {
   if (o.guide_thickness != 0.0) positive(o.guide_thickness, "--guide-thickness");
   if (o.drape_frames < 1 || o.drape_frames > 2400) {
     throw UsageError(fmt::format("--drape-frames: must be 1..2400, got {}", o.drape_frames));
+  }
+  if (o.drape_substeps < 1 || o.drape_substeps > 1000) {
+    throw UsageError(fmt::format("--drape-substeps: must be 1..1000, got {}", o.drape_substeps));
   }
   if (o.repack_padding < 0 || o.repack_padding > 256) {
     throw UsageError(fmt::format("--repack-padding: must be 0..256 texels, got {}", o.repack_padding));

@@ -81,6 +81,7 @@ struct GenerateOptions {
   // Fit this body ("default", FILE.npz or a body mesh) to the result and drape it (empty: none).
   std::string body;
   int drape_frames = 120;  // with `body`: frames of the drape (24 per second)
+  int drape_substeps = 40;  // with `body`: solver substeps per drape frame (DrapeOptions::substeps)
   // Metres (docs/GENERATE.md): the template's unit (empty = inferred from its size) sets the scale
   // unless the result's height or width is given (metres, > 0).
   std::string template_units;
