@@ -189,3 +189,28 @@ TEST(CliGenerate, BodyDefaultFitsAPlausibleBodyAndDrapesTheGarmentOnIt) {
   EXPECT_FALSE(fs::exists(d / "bad"));
   fs::remove_all(d);
 }
+
+// The bars on a generated garment as `generate` makes it by default (--template auto,
+// the library's strap dress relaxed around a body-sized proxy; 40 drape substeps): after 120
+// frames mean edge strain <= 3%, max <= 15%, under 1% of the vertices inside the body, no NaN,
+// still hanging from the shoulders (measured: 0.17% / 10.0% / 0 inside).
+TEST(CliGenerate, BodyDefaultDrapesAGeneratedDressWithinTheSimulationBars) {
+  const fs::path d = temp_dir("body_dress");
+  write_fast_config(d / "fast.json");
+  ASSERT_EQ(run_cli("example-image dress --height 256 --out " + (d / "photo.png").string()).code, 0);
+  const CliResult r = run_cli("generate --quiet --image " + (d / "photo.png").string() + " --body default" + kFast +
+                              (d / "fast.json").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(d / "out" / "report.json"));
+  const auto& drape = report["body"]["drape"];
+  EXPECT_EQ(drape["frames"].get<int>(), 120);
+  EXPECT_LE(drape["final"]["mean_strain"].get<double>(), 0.03);
+  EXPECT_LE(drape["final"]["max_strain"].get<double>(), 0.15);
+  EXPECT_LT(drape["penetrating_fraction"].get<double>(), 0.01);
+  const gg::TriMesh garment = gg::read_mesh(d / "out" / "garment.obj");
+  const gg::TriMesh draped = gg::read_mesh(d / "out" / "draped.obj");
+  ASSERT_EQ(draped.V.rows(), garment.V.rows());
+  ASSERT_TRUE(draped.V.allFinite());
+  EXPECT_GT(top_y(draped), top_y(garment) - 0.1 * (top_y(garment) - garment.V.col(1).minCoeff()));
+  fs::remove_all(d);
+}
