@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
+#include "gg/core/parallel.h"
 
 namespace gg {
 namespace fs = std::filesystem;
@@ -566,21 +568,35 @@ SegmentResult segment_garment(const GarmentImage& image, const SegmentOptions& o
   std::vector<Candidate> candidates;
   std::vector<double> thresholds;  // the keying threshold each candidate came from
   size_t best = 0;
-  for (double threshold_scale : {1.0, 0.7, 0.5}) {
-    const KeyingMaps level = keying_maps(keyed_image, threshold_scale, result.warnings);
-    std::vector<Candidate> keyed;
-    keyed.push_back(make_candidate("keying", foreground_from_background(level.bg_like), keyed_image.outline_edges));
-    keyed.push_back(make_candidate(
-        "edge-aware keying",
-        foreground_from_background((level.bg_like | level.shadow_like) & ~keyed_image.edges),
-        keyed_image.outline_edges));
-    if (threshold_scale < 1.0) {
-      for (auto& c : keyed) c.name += fmt::format(" (at {:.1f} Delta E)", level.threshold);
+  // The three thresholds are independent: keyed in parallel, gathered in threshold order (the
+  // same candidates, names and warnings for any thread count).
+  constexpr double kThresholdScales[] = {1.0, 0.7, 0.5};
+  constexpr std::size_t kLevels = std::size(kThresholdScales);
+  std::vector<Candidate> level_candidates[kLevels];
+  std::vector<std::string> level_warnings[kLevels];
+  double level_threshold[kLevels] = {};
+  parallel_for(kLevels, [&](std::size_t l0, std::size_t l1) {
+    for (std::size_t l = l0; l < l1; ++l) {
+      const double threshold_scale = kThresholdScales[l];
+      const KeyingMaps level = keying_maps(keyed_image, threshold_scale, level_warnings[l]);
+      std::vector<Candidate>& keyed = level_candidates[l];
+      keyed.push_back(make_candidate("keying", foreground_from_background(level.bg_like), keyed_image.outline_edges));
+      keyed.push_back(make_candidate(
+          "edge-aware keying",
+          foreground_from_background((level.bg_like | level.shadow_like) & ~keyed_image.edges),
+          keyed_image.outline_edges));
+      if (threshold_scale < 1.0) {
+        for (auto& c : keyed) c.name += fmt::format(" (at {:.1f} Delta E)", level.threshold);
+      }
+      for (auto& c : keyed) c.fraction = cv::countNonZero(c.mask) / static_cast<double>(c.mask.total());
+      level_threshold[l] = level.threshold;
     }
-    for (auto& c : keyed) {
-      c.fraction = cv::countNonZero(c.mask) / static_cast<double>(c.mask.total());
+  }, 1);
+  for (std::size_t l = 0; l < kLevels; ++l) {
+    result.warnings.insert(result.warnings.end(), level_warnings[l].begin(), level_warnings[l].end());
+    for (auto& c : level_candidates[l]) {
       candidates.push_back(std::move(c));
-      thresholds.push_back(level.threshold);
+      thresholds.push_back(level_threshold[l]);
     }
   }
   // A leak only ever removes garment: among viable candidates (not a remnant, not the picture's
