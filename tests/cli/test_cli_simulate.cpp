@@ -3,7 +3,6 @@
 // with one line and leaves nothing behind.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -69,19 +68,6 @@ bool validator_available() {
   const fs::path tools(GG_TOOLS_DIR);
   return fs::exists(tools.parent_path() / "node_modules/gltf-validator/package.json") &&
          std::system("node --version > /dev/null 2>&1") == 0;
-}
-
-// Runs a command line (the validator) and captures its exit code and output.
-CliResult run_shell(const std::string& command) {
-  CliResult r;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
 }
 
 CliResult validate_glb(const fs::path& glb) {

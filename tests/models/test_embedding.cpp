@@ -55,19 +55,7 @@ RenderImage smooth_image(int size, int seed) {
 }
 
 using test::blob;
-
-MatX3d smooth_direction(Rng& rng, const MatX3d& V) {
-  Eigen::Matrix3d A;
-  Eigen::Vector3d b, c, w;
-  for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
-  for (int i = 0; i < 3; ++i) b[i] = rng.normal(), c[i] = rng.normal(), w[i] = 2.0 * rng.normal();
-  MatX3d D(V.rows(), 3);
-  for (int i = 0; i < V.rows(); ++i) {
-    const Eigen::Vector3d p = V.row(i).transpose();
-    D.row(i) = (A * p + b + c * std::sin(w.dot(p))).transpose();
-  }
-  return D / D.norm() * std::sqrt(double(V.rows()));
-}
+using test::smooth_direction;
 
 TEST(CosineDistance, KnownValues) {
   Eigen::MatrixXd T(3, 2);

@@ -5,8 +5,6 @@
 // and no output.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -20,19 +18,6 @@ namespace fs = std::filesystem;
 namespace {
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
-
-// Runs a shell command line (stdout and stderr together).
-CliResult run_shell(const std::string& cmd) {
-  CliResult r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string shell_quoted(const fs::path& p) {
   std::string q(1, '\'');  // built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + s + "'"

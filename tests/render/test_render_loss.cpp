@@ -24,22 +24,6 @@ MatX3d random_direction(Rng& rng, Eigen::Index rows) {
   return D / D.norm() * std::sqrt(double(rows));  // about unit length per vertex
 }
 
-// A random smooth displacement field over the mesh (affine part plus a low-frequency wave), scaled
-// to about unit length per vertex. Per-vertex white noise would make the silhouette zigzag at the
-// pixel scale, where the finite differences of a rasterizer are dominated by coverage noise.
-MatX3d smooth_direction(Rng& rng, const MatX3d& V) {
-  Eigen::Matrix3d A;
-  Eigen::Vector3d b, c, w;
-  for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
-  for (int i = 0; i < 3; ++i) b[i] = rng.normal(), c[i] = rng.normal(), w[i] = 2.0 * rng.normal();
-  MatX3d D(V.rows(), 3);
-  for (int i = 0; i < V.rows(); ++i) {
-    const Eigen::Vector3d p = V.row(i).transpose();
-    D.row(i) = (A * p + b + c * std::sin(w.dot(p))).transpose();
-  }
-  return D / D.norm() * std::sqrt(double(V.rows()));
-}
-
 // A bumpy open sheet, tilted toward the camera.
 TriMesh bumpy_sheet() {
   TriMesh g = make_grid(1.6, 1.2, 14, 10);
@@ -53,6 +37,7 @@ TriMesh bumpy_sheet() {
 }
 
 using test::blob;
+using test::smooth_direction;
 
 TEST(Shading, GradientMatchesFiniteDifferences) {
   const TriMesh m = blob();
