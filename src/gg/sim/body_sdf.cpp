@@ -99,6 +99,16 @@ double signed_from(const Vec3& p, const Vec3& q, const Vec3& n) {
 
 }  // namespace
 
+void BodySdf::place_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const BodySdfOptions& options) {
+  h_ = options.cell;
+  // Keep the grid under ~16M points: a body in the wrong unit would otherwise exhaust memory.
+  while (((hi - lo) / h_).array().ceil().prod() > 16e6) h_ *= 2;
+  origin_ = lo - Vec3::Constant(options.padding_cells * h_);
+  for (int k = 0; k < 3; ++k) {
+    dims_(k) = static_cast<int>(std::ceil((hi(k) - lo(k)) / h_)) + 2 * options.padding_cells + 1;
+  }
+}
+
 BodySdf::BodySdf(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
                  const BodySdfOptions& options) {
   if (V.rows() == 0 || F.rows() == 0) throw InvalidInputError("body mesh is empty");
@@ -107,14 +117,7 @@ BodySdf::BodySdf(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3
   Pseudonormals pn(V, F);
   pn.F_ = &Fc;
   const TriangleBvh bvh(V, F, 4);
-  const Vec3 lo = V.colwise().minCoeff().transpose(), hi = V.colwise().maxCoeff().transpose();
-  h_ = options.cell;
-  // Keep the grid under ~16M points: a body in the wrong unit would otherwise exhaust memory.
-  while (((hi - lo) / h_).array().ceil().prod() > 16e6) h_ *= 2;
-  origin_ = lo - Vec3::Constant(options.padding_cells * h_);
-  for (int k = 0; k < 3; ++k) {
-    dims_(k) = static_cast<int>(std::ceil((hi(k) - lo(k)) / h_)) + 2 * options.padding_cells + 1;
-  }
+  place_grid(V.colwise().minCoeff().transpose(), V.colwise().maxCoeff().transpose(), options);
   const auto& nodes = bvh.nodes();
   const auto& order = bvh.face_order();
   // Exact signed distance with an upper bound on |d| that prunes the tree.
@@ -192,11 +195,7 @@ BodySdf BodySdf::from_field(const std::function<double(const Eigen::Vector3d&)>&
   if (!((hi - lo).array() > 0).all() || !lo.allFinite() || !hi.allFinite())
     throw InvalidInputError("body distance grid: the box is empty");
   BodySdf s;
-  s.h_ = options.cell;
-  while (((hi - lo) / s.h_).array().ceil().prod() > 16e6) s.h_ *= 2;
-  s.origin_ = lo - Vec3::Constant(options.padding_cells * s.h_);
-  for (int k = 0; k < 3; ++k)
-    s.dims_(k) = static_cast<int>(std::ceil((hi(k) - lo(k)) / s.h_)) + 2 * options.padding_cells + 1;
+  s.place_grid(lo, hi, options);
   s.values_.assign(static_cast<std::size_t>(s.dims_.prod()), 0.f);
   parallel_for(static_cast<std::size_t>(s.dims_(1)) * s.dims_(2), [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {

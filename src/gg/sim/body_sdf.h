@@ -42,6 +42,9 @@ class BodySdf {
   double cell_size() const { return h_; }
 
  private:
+  // Sets the grid (spacing, origin, dims) over the box [lo, hi] grown by padding_cells.
+  void place_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const BodySdfOptions& options);
+
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double h_ = 0;
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // grid points per axis
