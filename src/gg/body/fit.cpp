@@ -260,8 +260,10 @@ class Problem {
       if (penetration && r[g] < 0) w[g] += o_.penetration_weight;
       w[g] /= static_cast<double>(n);
     }
-    // Jacobian of the residuals by forward differences of the body model.
-    Eigen::MatrixXd J(n, m);
+    // Jacobians of the residuals (and of the sleeve residuals, Gauss-Newton too) by forward
+    // differences of the body model.
+    const VectorXd rs = sleeves_on_ ? sleeve_residuals(x) : VectorXd();
+    Eigen::MatrixXd J(n, m), Js(rs.size(), m);
     for (int k = 0; k < m; ++k) {
       VectorXd xh = x;
       const double h = 1e-5;
@@ -271,19 +273,11 @@ class Problem {
         const int b = c.idx[static_cast<size_t>(g)];
         J(g, k) = -(Wh.row(b) - W.row(b)).dot(c.n.row(g)) / h;
       }
+      if (sleeves_on_) Js.col(k) = (sleeve_residuals(xh) - rs) / h;
     }
     Eigen::MatrixXd H = J.transpose() * w.asDiagonal() * J;
     VectorXd grad = J.transpose() * (w.array() * r.array()).matrix();
     if (sleeves_on_) {
-      // The sleeve residuals, Gauss-Newton with the same forward differences.
-      const VectorXd rs = sleeve_residuals(x);
-      Eigen::MatrixXd Js(rs.size(), m);
-      for (int k = 0; k < m; ++k) {
-        VectorXd xh = x;
-        const double h = 1e-5;
-        xh[active[static_cast<size_t>(k)]] += h;
-        Js.col(k) = (sleeve_residuals(xh) - rs) / h;
-      }
       H += o_.sleeve_weight * Js.transpose() * Js;
       grad += o_.sleeve_weight * Js.transpose() * rs;
     }
