@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <string>
@@ -12,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gg/core/errors.h"
+#include "gg/guide/segment.h"
 #include "gg/pipeline/silhouette_features.h"
 #include "gg/pipeline/template_library.h"
 
@@ -53,12 +55,27 @@ std::vector<Drawn> drawings() {
       {"pencil skirt", {"straight-skirt"}, {{0, 0}, {19, 0}, {25, 18}, {24, 60}, {0, 60}}},
       {"a-line skirt", {"a-line-skirt"}, {{0, 0}, {18, 0}, {28, 30}, {40, 66}, {20, 70}, {0, 71}}},
       {"poncho", {"poncho"}, {{0, 3}, {12, 0}, {58, 12}, {60, 75}, {0, 75}}},
+      // Harder ones: what segmentation and real products do to the outline.
+      {"thin-strap racer tank", {"tank"}, {{0, 10}, {5, 0}, {7, 0}, {8, 10}, {18, 22}, {20, 44}, {21, 62}, {0, 63}}},
+      {"wide-strap tank", {"tank"}, {{0, 12}, {7, 0}, {15, 0}, {16, 10}, {22, 18}, {23, 45}, {24, 64}, {0, 65}}},
+      {"slip dress, straps lost", {"sleeveless-dress"}, {{0, 3}, {8, 0}, {17, 1}, {16, 24}, {31, 84}, {0, 86}}},
+      {"strapless midi dress", {"sleeveless-dress"}, {{0, 1}, {16, 0}, {15, 28}, {24, 70}, {0, 71}}},
+      {"buttoned cardigan", {"open-jacket", "long-sleeve-shirt"},
+       {{0, 12}, {9, 0}, {23, 3}, {32, 26}, {40, 60}, {33, 62}, {27, 32}, {27, 70}, {0, 70}}},
+      {"long t-shirt", tee, {{0, 3}, {9, 0}, {22, 3}, {38, 10}, {35, 22}, {26, 20}, {27, 80}, {0, 80}}},
+      {"shorts, gap closed", {"shorts"}, {{0, 0}, {22, 0}, {25, 18}, {28, 45}, {3, 46}, {0, 40}}},
+      {"culottes", {"shorts"}, {{0, 0}, {20, 0}, {27, 20}, {34, 50}, {3, 51}, {0, 44}}},
+      {"long sleeve, arms down", longsleeve,
+       {{0, 3}, {9, 0}, {21, 3}, {28, 22}, {31, 62}, {27, 63}, {25.5, 30}, {25.5, 72}, {0, 72}}},
   };
 }
 
 struct Framing {
   bool shadow = false;  // a soft drop shadow to the lower right, as under a studio light
   double tilt_deg = 0;  // the garment laid slightly askew
+  // Photo-like: a graded, vignetted background, a fabric print (stripes, checks or a weave) with
+  // folds, the drop shadow, sensor noise and a slight perspective (the camera not square on).
+  bool photo = false;
 };
 
 // The drawing with its proportions jittered, framed with random margins (so off-centre) in an
@@ -98,7 +115,46 @@ cv::Mat draw(const Drawn& d, std::mt19937& rng, const Framing& framing = {}) {
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) img.at<cv::Vec3b>(y, x) *= 1.0 - shade.at<float>(y, x);
   }
-  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, fg, cv::LINE_AA);
+  if (!framing.photo) {
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, fg, cv::LINE_AA);
+    return img;
+  }
+  // Background: a vertical grade and a vignette (darker corners), under the shadow drawn above.
+  const double grade = 25 * u(rng);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double dx = 2.0 * x / width - 1, dy = 2.0 * y / height - 1;
+      img.at<cv::Vec3b>(y, x) *= 1.0 - (grade * y / height + 12 * (dx * dx + dy * dy)) / 255.0;
+    }
+  cv::Mat cover = cv::Mat::zeros(height, width, CV_8U);
+  cv::fillPoly(cover, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255), cv::LINE_AA);
+  const int print = static_cast<int>(3 * u(rng));
+  const cv::Scalar fg2(30 + 200 * u(rng), 30 + 200 * u(rng), 30 + 200 * u(rng));
+  const double period = std::max(4.0, height / (12 + 20 * u(rng))), fold_phase = 6.3 * u(rng);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double a = cover.at<uchar>(y, x) / 255.0;
+      if (a <= 0) continue;
+      const bool alt = print == 0   ? int(y / period) % 2 == 0
+                       : print == 1 ? (int(x / period) + int(y / period)) % 2 == 0
+                                    : ((x + y) % 4 < 2) != ((x - y + 4 * height) % 4 < 2);
+      const cv::Scalar& c = alt ? fg : fg2;
+      // Folds: soft diagonal bands of shade.
+      const double shade = 0.82 + 0.18 * std::sin(fold_phase + 9.0 * (x + 0.5 * y) / height);
+      cv::Vec3b& px = img.at<cv::Vec3b>(y, x);
+      for (int ch = 0; ch < 3; ++ch) px[ch] = cv::saturate_cast<uchar>((1 - a) * px[ch] + a * shade * c[ch]);
+    }
+  // A slight perspective: each corner moved by up to 3% of the image.
+  const std::vector<cv::Point2f> from = {{0, 0}, {float(width), 0}, {float(width), float(height)}, {0, float(height)}};
+  std::vector<cv::Point2f> to = from;
+  for (cv::Point2f& p : to) p += cv::Point2f(float((u(rng) - 0.5) * 0.06 * width), float((u(rng) - 0.5) * 0.06 * height));
+  cv::Mat warped;
+  cv::warpPerspective(img, warped, cv::getPerspectiveTransform(from, to), img.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat noise(warped.size(), CV_16SC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(4));
+  warped.convertTo(warped, CV_16SC3);
+  warped += noise;
+  warped.convertTo(img, CV_8UC3);
   return img;
 }
 
@@ -111,6 +167,14 @@ cv::Mat segmented(const cv::Mat& img) {
   cv::Mat gray;
   cv::transform(diff, gray, cv::Matx13f(1, 1, 1));
   return gray > 60;
+}
+
+// The mask as generate makes it: the real segmenter (keying, GrabCut) on the photo-like picture.
+cv::Mat segmented_photo(const cv::Mat& img) {
+  gg::GarmentImage image;
+  image.bgr = img;
+  image.path = "photo.png";
+  return gg::segment_garment(image).mask;
 }
 
 TEST(TemplateChoice, FeaturesSurviveFraming) {
@@ -132,10 +196,65 @@ TEST(TemplateChoice, FeaturesSurviveFraming) {
   EXPECT_EQ(fc.sleeve_reach, 0.0);
   const auto fl = gg::silhouette_features(segmented(draw(find("long sleeve"), a)));
   EXPECT_GT(fl.sleeve_reach, 0.6);  // long sleeves hang to near the hem
+  // Arms down against the body, the gap closed as GrabCut closes it: no sleeve reach, but the
+  // sleeves still end low.
+  const auto closed = [](const cv::Mat& m) {
+    cv::Mat out;
+    cv::morphologyEx(m, out, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+    return out;
+  };
+  const auto fd = gg::silhouette_features(closed(segmented(draw(find("long sleeve, arms down"), a))));
+  EXPECT_EQ(fd.sleeve_reach, 0.0);
+  EXPECT_GT(fd.sleeve_end, 0.75);
+  EXPECT_GT(fa.sleeve_end, 0.2);
+  EXPECT_LT(fa.sleeve_end, 0.5);
+  EXPECT_EQ(fc.sleeve_end, 0.0);
+  // Shorts whose legs touch: hardly a leg gap, but a crotch notch; none on a skirt.
+  const auto fs = gg::silhouette_features(closed(segmented(draw(find("shorts, gap closed"), b))));
+  const auto fk = gg::silhouette_features(segmented(draw(find("pencil skirt"), b)));
+  const auto fo = gg::silhouette_features(segmented(draw(find("shorts"), b)));
+  EXPECT_GT(fo.leg_gap, 0.2);
+  EXPECT_LT(fs.leg_gap, 0.1);
+  EXPECT_GT(fs.hem_dip, 0.05);
+  EXPECT_LT(fk.hem_dip, 0.02);
+  // Tops against dresses: a T-shirt's length is about 1.3-1.6 chest widths, a sundress's over 2;
+  // the sundress flares, the T-shirt does not; the underarm lies about a third of the way down a
+  // T-shirt, a fifth down a dress, at the top of a skirt.
+  const auto fe = gg::silhouette_features(segmented(draw(find("sundress"), c)));
+  EXPECT_LT(fa.length_ratio, 0.55);
+  EXPECT_GT(fe.length_ratio, 0.7);
+  EXPECT_LT(fa.flare, 1.1);
+  EXPECT_GT(fe.flare, 1.2);
+  EXPECT_NEAR(fa.armhole, 0.33, 0.08);
+  EXPECT_NEAR(fe.armhole, 0.2, 0.08);
+  EXPECT_LT(fk.armhole, 0.1);
 }
 
-// The bar: the right kind for at least 9 in 10 of the drawn garments, over three rounds of
-// random proportions and framing (the second round with drop shadows, the third laid askew).
+TEST(TemplateChoice, ThinStrapsAndHangingSleevesAreComparedBothWays) {
+  // A slip dress's straps cut away leave its bodice; a shirt's sleeves swung down hang lower.
+  // A bodice 100 px wide and 120 tall under two straps 4 px wide and 40 tall.
+  cv::Mat slip = cv::Mat::zeros(200, 140, CV_8U);
+  cv::rectangle(slip, cv::Rect(20, 60, 100, 120), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(slip, cv::Rect(40, 20, 4, 40), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(slip, cv::Rect(96, 20, 4, 40), cv::Scalar(255), cv::FILLED);
+  const auto with = gg::silhouette_features(slip), without = gg::silhouette_features(gg::without_thin_straps(slip));
+  EXPECT_NEAR(with.aspect, std::log(160.0 / 100), 0.03);
+  EXPECT_NEAR(without.aspect, std::log(120.0 / 100), 0.03);
+  EXPECT_NEAR(without.top_width, 1.0, 0.02);
+  // A bodice that is all there is stays as it is.
+  EXPECT_NEAR(gg::silhouette_features(gg::without_thin_straps(slip(cv::Rect(0, 60, 140, 140)))).aspect, std::log(120.0 / 100), 0.03);
+  const auto& tee = *gg::templates::find_garment("long-sleeve-shirt");
+  const cv::Mat front = gg::pattern_front_mask(gg::templates::make_pattern(tee), 200);
+  const auto spread = gg::silhouette_features(front), hanging = gg::silhouette_features(gg::lower_sleeves(front, 40));
+  EXPECT_GT(hanging.sleeve_end, spread.sleeve_end + 0.1);
+  EXPECT_GT(hanging.aspect, spread.aspect + 0.3);  // narrower for the sleeves' spread
+  EXPECT_NEAR(cv::countNonZero(gg::lower_sleeves(front, 40)), cv::countNonZero(front), 0.2 * cv::countNonZero(front));  // turned, not lost
+}
+
+// The bar: the right kind for at least 9 in 10 of the drawn garments (27 kinds), over three
+// rounds of random proportions and framing: keyed on a plain background; keyed with a drop shadow
+// and laid askew; and photo-like (graded background, printed fabric with folds, shadow, noise,
+// slight perspective) through the real segmenter (keying + GrabCut), as generate does it.
 TEST(TemplateChoice, PicksTheRightKindForNineInTenDrawnGarments) {
   std::mt19937 rng(2024);
   int right = 0, total = 0;
@@ -143,9 +262,11 @@ TEST(TemplateChoice, PicksTheRightKindForNineInTenDrawnGarments) {
   for (int round = 0; round < 3; ++round)
     for (const Drawn& d : drawings()) {
       Framing framing;
-      framing.shadow = round == 1;
-      if (round == 2) framing.tilt_deg = std::uniform_real_distribution<double>(-4, 4)(rng);
-      const cv::Mat picture = segmented(draw(d, rng, framing));
+      framing.shadow = round >= 1;
+      if (round >= 1) framing.tilt_deg = std::uniform_real_distribution<double>(-4, 4)(rng);
+      framing.photo = round == 2;
+      const cv::Mat image = draw(d, rng, framing);
+      const cv::Mat picture = framing.photo ? segmented_photo(image) : segmented(image);
       const auto ranking = gg::rank_library_templates(picture);
       ASSERT_GE(ranking.size(), 12u);
       EXPECT_GT(ranking[0].score, 0.0);
@@ -159,7 +280,7 @@ TEST(TemplateChoice, PicksTheRightKindForNineInTenDrawnGarments) {
                   std::to_string(ranking[0].score) + ", then " + ranking[1].name + " " + std::to_string(ranking[1].score) + "); ";
       }
     }
-  EXPECT_GE(total, 40);
+  EXPECT_GE(total, 60);
   EXPECT_GE(10 * right, 9 * total) << right << " of " << total << " right; " << misses;
   std::printf("template choice: %d of %d right; %s\n", right, total, misses.c_str());
 }

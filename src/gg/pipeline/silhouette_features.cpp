@@ -33,6 +33,7 @@ cv::Mat normalised_region(const cv::Mat& mask, int side) {
 // Runs of inside pixels in row y at least `min_run` long: their count and the extent they span.
 struct RowRuns {
   int count = 0, lo = -1, hi = -1;
+  int inner_lo = -1, inner_hi = -1;  // the second run's start and the second-last run's end
 };
 RowRuns row_runs(const cv::Mat& m, int y, int min_run) {
   RowRuns r;
@@ -47,12 +48,16 @@ RowRuns row_runs(const cv::Mat& m, int y, int min_run) {
     if (e - x >= min_run) {
       ++r.count;
       if (r.lo < 0) r.lo = x;
+      if (r.count == 2) r.inner_lo = x;
+      r.inner_hi = r.hi;  // the previous run's end: the second-last once the row is done
       r.hi = e - 1;
     }
     x = e;
   }
   return r;
 }
+
+
 
 }  // namespace
 
@@ -102,6 +107,37 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
       break;
     }
   }
+  // Torso: inner runs where sleeves stand apart, the whole extent elsewhere.
+  std::vector<double> torso(H, 0);
+  for (int y = 0; y < H; ++y) torso[y] = rows[y].count >= 3 ? rows[y].inner_hi - rows[y].inner_lo + 1 : extent[y];
+  // The underarm (or a sleeveless garment's armhole bottom): the lowest row in the top 60% below
+  // which the torso's side runs steeper than 45 degrees over 3% of the height (the sleeve's
+  // underside, the armhole curve, the shoulder line); 0 when there is none (skirts, trousers).
+  const int k = std::max(2, H / 10);
+  int underarm = 0;
+  for (int y = 3 * H / 5; y >= 0; --y)
+    if (torso[y] <= 0.8 * torso[y + k] || torso[y] >= 1.25 * torso[y + k]) {
+      underarm = y + k / 2;
+      break;
+    }
+  f.armhole = double(underarm) / H;
+  std::vector<double> middle(torso.begin() + underarm, torso.begin() + std::min(H, underarm + std::max(1, 15 * H / 100)));
+  std::nth_element(middle.begin(), middle.begin() + middle.size() / 2, middle.end());
+  const double chest = std::max(1.0, middle[middle.size() / 2]);
+  const auto mean_torso = [&](int y0, int y1) {
+    double s = 0;
+    for (int y = y0; y < y1; ++y) s += torso[y];
+    return std::min(3.0, s / std::max(1, y1 - y0) / chest);
+  };
+  for (int i = 0; i < SilhouetteFeatures::kRows; ++i)
+    f.torso[i] = mean_torso(i * H / SilhouetteFeatures::kRows, std::max(i * H / SilhouetteFeatures::kRows + 1, (i + 1) * H / SilhouetteFeatures::kRows));
+  f.length_ratio = std::log(H / chest);
+  f.flare = mean_torso(H - band, H);
+  f.shoulder_ratio = std::min(3.0, f.top_width * max_extent / chest);
+  const int step = std::max(2, 6 * H / 100);
+  for (int y = 35 * H / 100; y + step < 9 * H / 10; ++y)
+    if ((extent[y] - extent[y + step]) / max_extent >= 0.1) f.sleeve_end = std::max(f.sleeve_end, double(y + step) / H);
+  f.sleeve_end = std::max(f.sleeve_end, f.sleeve_reach);
   // Neck: the top contour (first inside row) at the centre column against its highest point.
   const int cx = W / 2;
   int top_centre = H, top = H;
@@ -112,6 +148,16 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
     if (std::abs(x - cx) <= std::max(1, W / 40)) top_centre = std::min(top_centre, y);
   }
   f.neck_dip = double(std::min(top_centre, H) - top) / H;
+  // Crotch: the bottom contour (last inside row) the same way; the highest of the centre columns,
+  // so a slit a few pixels wide counts.
+  int bottom_centre = H, bottom = -1;
+  for (int x = 0; x < W; ++x) {
+    int y = H - 1;
+    while (y >= 0 && !m.at<uchar>(y, x)) --y;
+    bottom = std::max(bottom, y);
+    if (std::abs(x - cx) <= std::max(1, W / 40)) bottom_centre = std::min(bottom_centre, y);
+  }
+  f.hem_dip = std::max(0.0, double(bottom - bottom_centre) / H);
   cv::Mat mirrored;
   cv::flip(m, mirrored, 1);
   const double inter = cv::countNonZero(m & mirrored), uni = cv::countNonZero(m | mirrored);
@@ -144,14 +190,36 @@ cv::Mat upright_silhouette(const cv::Mat& mask, double max_deg) {
   return best;
 }
 
+cv::Mat without_thin_straps(const cv::Mat& mask, double fraction) {
+  const cv::Mat m = normalised_region(mask, 160);
+  const int k = std::max(3, int(std::lround(fraction * m.cols)) | 1);
+  cv::Mat padded, opened;
+  cv::copyMakeBorder(m, padded, 0, 0, k, k, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::morphologyEx(padded, opened, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, 1)));
+  if (cv::countNonZero(opened) == 0) return padded;
+  return opened;
+}
+
 double feature_distance(const SilhouetteFeatures& a, const SilhouetteFeatures& b) {
-  double profile = 0;
-  for (int i = 0; i < SilhouetteFeatures::kRows; ++i) profile += std::abs(a.width[i] - b.width[i]);
+  double profile = 0, torso = 0;
+  for (int i = 0; i < SilhouetteFeatures::kRows; ++i) {
+    profile += std::abs(a.width[i] - b.width[i]);
+    torso += std::abs(a.torso[i] - b.torso[i]);
+  }
   profile /= SilhouetteFeatures::kRows;
-  return 1.5 * std::abs(a.aspect - b.aspect) + 3.0 * profile + 3.0 * std::abs(a.leg_gap - b.leg_gap) +
+  torso /= SilhouetteFeatures::kRows;
+  // A notch of 5% of the height or more is a crotch (or a front left open): present or not.
+  const auto notch = [](double dip) { return std::min(1.0, dip / 0.05); };
+  // Sleeves on both: how far they spread is how the garment was laid, not what it is, so the
+  // bounding box and the row extents (which include the sleeves) count less than the body's.
+  const double spread = a.sleeve_end > 0 && b.sleeve_end > 0 ? 0.3 : 1.0;
+  return spread * (1.5 * std::abs(a.aspect - b.aspect) + 3.0 * profile) + 1.5 * std::abs(a.leg_gap - b.leg_gap) +
          2.0 * std::abs(a.arm_gap - b.arm_gap) + 2.0 * std::abs(a.neck_dip - b.neck_dip) +
          1.0 * std::abs(a.top_width - b.top_width) + 1.0 * std::abs(a.hem_width - b.hem_width) +
-         2.5 * std::abs(a.sleeve_reach - b.sleeve_reach);
+         2.5 * std::abs(a.sleeve_reach - b.sleeve_reach) + 2.0 * torso + 1.5 * std::abs(a.length_ratio - b.length_ratio) +
+         1.5 * std::abs(a.flare - b.flare) + 1.0 * std::abs(a.shoulder_ratio - b.shoulder_ratio) +
+         2.0 * std::abs(notch(a.hem_dip) - notch(b.hem_dip)) + 2.0 * std::abs(a.armhole - b.armhole) +
+         2.5 * std::abs(a.sleeve_end - b.sleeve_end);
 }
 
 }  // namespace gg

@@ -24,7 +24,32 @@ struct SilhouetteFeatures {
   // from the body on either side) / height, 0 without such rows. Long sleeves hang to the hem,
   // a T-shirt's stop in the top third, a dress's in its top fifth.
   double sleeve_reach = 0;
+  // Proportions against the body rather than the bounding box, so sleeves at any angle do not
+  // change them. The torso extent of a row is its whole extent, or, where the row is crossed three
+  // or more times (sleeves apart from the body), the extent of its inner runs; the chest is the
+  // median torso extent between 40% and 60% of the height.
+  // Depth of the underarm (sleeveless: the armhole's bottom) below the top / height: the lowest
+  // row in the top 60% whose torso extent differs by a quarter from the row 10% of the height
+  // below it (sleeves wider, straps narrower), plus 5%; 0 when there is none.
+  double armhole = 0;
+  std::array<double, kRows> torso{};  // torso extent at kRows heights / chest (at most 3)
+  double length_ratio = 0;            // log(height / chest): tops ~0.2-0.5, dresses ~0.6-0.9
+  double flare = 0;                   // torso extent of the bottom 5% of rows / chest (A-line > 1.2)
+  double shoulder_ratio = 0;          // extent of the top 5% of rows / chest (straps and waists are narrow)
+  // Crotch notch: how far the bottom contour at the centre lies above the lowest point / height.
+  // Trousers have it even when segmentation closes the gap between the legs (a notch remains).
+  double hem_dip = 0;
+  // Where the sleeves end, joined to the body or not (arms hanging down a body): the lowest row,
+  // between 35% and 90% of the height, where the extent has dropped by a tenth of the largest
+  // extent from the row 6% of the height above / height, or the sleeve reach when that is lower;
+  // 0 without sleeves.
+  double sleeve_end = 0;
 };
+
+// The mask with everything narrower than `fraction` of its bounding box width cut away by a
+// horizontal morphological opening: thin straps (which product masks often lose) go, the bodice
+// stays. 255 inside.
+cv::Mat without_thin_straps(const cv::Mat& mask, double fraction = 0.08);
 
 // Features of the largest connected region of `mask` (8-bit, > 127 inside). Throws
 // InvalidInputError when the mask is empty.

@@ -72,10 +72,58 @@ cv::Mat pattern_front_mask(const templates::Pattern& pattern, int height) {
   return mask;
 }
 
+namespace {
+
+// The margin a garment must win by over a commoner one that explains the silhouette nearly as well
+// (added to its distance): a plain T-shirt before a polo or a T-shirt dress, a tank before a slip
+// dress, a long-sleeve shirt before an open jacket.
+double kind_complexity(const std::string& name) {
+  static const std::pair<const char*, double> costs[] = {{"polo-shirt", 0.05}, {"t-shirt-dress", 0.1}, {"sleeveless-dress", 0.05},
+                                                         {"open-jacket", 0.05}, {"a-line-skirt", 0.05}, {"poncho", 0.1}};
+  for (const auto& [n, c] : costs)
+    if (name == n) return c;
+  return 0.0;
+}
+
+}  // namespace
+
+// A sleeved garment's front mask with both sleeves swung down by `deg` about the top of the body's
+// sides, as a shirt is laid (or worn) with its arms hanging: the library's kimono sleeves stop at
+// 44 degrees below horizontal, a photographed sleeve often hangs at 60-80. The body's half-width is
+// taken at 75% of the height (a top's sides are straight there); everything outside it is sleeve.
+cv::Mat lower_sleeves(const cv::Mat& front, double deg) {
+  const int pad = front.rows / 2;
+  cv::Mat m;
+  cv::copyMakeBorder(front > 127, m, 0, pad, pad, pad, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const int y_body = 9 * front.rows / 10;
+  const uchar* row = m.ptr<uchar>(y_body);
+  int lo = 0, hi = m.cols - 1;
+  while (lo < m.cols && !row[lo]) ++lo;
+  while (hi > lo && !row[hi]) --hi;
+  if (hi - lo < 4) return m;
+  cv::Mat out = m.clone();
+  for (const int side : {+1, -1}) {
+    const int xp = side > 0 ? hi : lo;
+    int yp = 0;
+    while (yp < y_body && !m.at<uchar>(yp, xp)) ++yp;
+    cv::Mat sleeve = cv::Mat::zeros(m.size(), CV_8U);
+    const cv::Rect outside = side > 0 ? cv::Rect(xp + 1, 0, m.cols - xp - 1, m.rows) : cv::Rect(0, 0, xp, m.rows);
+    m(outside).copyTo(sleeve(outside));
+    out(outside).setTo(0);
+    cv::Mat turned;
+    cv::warpAffine(sleeve, turned, cv::getRotationMatrix2D(cv::Point2f(float(xp), float(yp)), -side * deg, 1.0), m.size(),
+                   cv::INTER_NEAREST);
+    out |= turned;
+  }
+  return out;
+}
+
 std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
-  const SilhouetteFeatures target = silhouette_features(upright_silhouette(mask));
+  const cv::Mat upright = upright_silhouette(mask);
+  const SilhouetteFeatures target = silhouette_features(upright);
+  const SilhouetteFeatures target_strapless = silhouette_features(without_thin_straps(upright));
   std::vector<TemplateMatch> ranking;
-  constexpr double kAtLimit = 0.03, kPrior = 0.12;
+  constexpr double kAtLimit = 0.1, kPrior = 0.12, kTypical = 3.0, kTypicalFlare = 2.0;
   static const char* const kFitted[] = {"length", "sleeve_length", "chest", "hem", "width", "leg_opening", "sleeve_angle", "strap"};
   for (const templates::GarmentKind& kind : templates::garment_library()) {
     templates::ParameterValues v = templates::resolve_parameters(kind, {});
@@ -95,8 +143,28 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
       }
       return c;
     };
+    const bool strapped = std::any_of(kind.parameters.begin(), kind.parameters.end(),
+                                      [](const templates::GarmentParameter& p) { return p.name == "strap"; });
+    const bool sleeved = std::any_of(kind.parameters.begin(), kind.parameters.end(),
+                                     [](const templates::GarmentParameter& p) { return p.name == "sleeve_length"; });
+    const double kind_cost = kind_complexity(kind.name);
+    // Typicality: a garment fitted shorter for its width than its kind at its defaults (a dress
+    // at its shortest and widest has a top's shape) pays kTypical per unit of log length / chest
+    // it is short by; one fitted with less flare than its kind's (a T-shirt dress with a straight
+    // hem is a long T-shirt) kTypicalFlare per unit of hem / chest.
+    const SilhouetteFeatures usual = silhouette_features(pattern_front_mask(kind.make(v)));
     const auto distance = [&](const templates::ParameterValues& values) {
-      return feature_distance(target, silhouette_features(pattern_front_mask(kind.make(values)))) + prior(values);
+      const cv::Mat front = pattern_front_mask(kind.make(values));
+      const SilhouetteFeatures tf = silhouette_features(front);
+      double d = feature_distance(target, tf);
+      // Thin straps are often lost in a product photo's mask: compare the bodices without them too.
+      if (strapped) d = std::min(d, feature_distance(target_strapless, silhouette_features(without_thin_straps(front))));
+      // Long sleeves in the picture: also with the sleeves hanging lower.
+      if (sleeved && target.sleeve_end >= 0.6)
+        for (const double deg : {20.0, 40.0}) d = std::min(d, feature_distance(target, silhouette_features(lower_sleeves(front, deg))));
+      const double typicality =
+          kTypical * std::max(0.0, usual.length_ratio - tf.length_ratio) + kTypicalFlare * std::max(0.0, usual.flare - tf.flare);
+      return d + typicality + prior(values) + kind_cost;
     };
     double best = distance(v);
     for (int pass = 0; pass < 2; ++pass)

@@ -34,6 +34,13 @@ TriMesh load_template(const std::string& spec);
 // projected along -Z, drawn `height` pixels tall with its aspect kept, 255 inside.
 cv::Mat pattern_front_mask(const templates::Pattern& pattern, int height = 160);
 
+// A sleeved garment's front mask (pattern_front_mask) with both sleeves swung down by `deg` about
+// the top of the body's sides, as a shirt is laid or worn with its arms hanging: the library's
+// kimono sleeves stop at 44 degrees below horizontal, a photographed sleeve often hangs at 60-80.
+// The body's half-width is taken at 90% of the height (a top's sides are straight there);
+// everything outside it is sleeve. Padded below and on both sides, 255 inside.
+cv::Mat lower_sleeves(const cv::Mat& front, double deg);
+
 struct TemplateMatch {
   std::string name;                       // a garment of the sewn library
   double score = 0;                       // exp(-feature distance), in (0, 1]
