@@ -4,6 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -212,5 +215,32 @@ TEST(CliGenerate, BodyDefaultDrapesAGeneratedDressWithinTheSimulationBars) {
   ASSERT_EQ(draped.V.rows(), garment.V.rows());
   ASSERT_TRUE(draped.V.allFinite());
   EXPECT_GT(top_y(draped), top_y(garment) - 0.1 * (top_y(garment) - garment.V.col(1).minCoeff()));
+  fs::remove_all(d);
+}
+
+// --template auto on the three example pictures (example-image; the T-shirt is drawn long, the
+// long-sleeve shirt with its arms hanging steeply): the kind a user running the examples expects,
+// with the runner-up and its score in report.json.
+TEST(CliGenerate, TemplateAutoPicksTheExamplePicturesKinds) {
+  const fs::path d = temp_dir("auto_examples");
+  write_fast_config(d / "fast.json");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"tshirt", {"t-shirt", "polo-shirt"}}, {"longsleeve", {"long-sleeve-shirt", "open-jacket"}}, {"dress", {"sleeveless-dress"}}};
+  for (const auto& [kind, accepted] : cases) {
+    const fs::path photo = d / (kind + ".png"), out = d / ("out_" + kind);
+    ASSERT_EQ(run_cli("example-image " + kind + " --height 200 --out " + photo.string()).code, 0);
+    const CliResult r = run_cli("generate --quiet --image " + photo.string() +
+                                " --template auto --iterations 1 --texture-size 64 --config " + (d / "fast.json").string() +
+                                " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+    const auto& choice = report["template_choice"];
+    const std::string chosen = choice["template"].get<std::string>();
+    EXPECT_NE(std::find(accepted.begin(), accepted.end(), chosen), accepted.end()) << kind << " -> " << chosen;
+    EXPECT_EQ(report["template"].get<std::string>(), chosen);
+    EXPECT_NE(choice["runner_up"].get<std::string>(), chosen);
+    EXPECT_GE(choice["score"].get<double>(), choice["runner_up_score"].get<double>());
+    EXPECT_GT(choice["runner_up_score"].get<double>(), 0.0);
+  }
   fs::remove_all(d);
 }
