@@ -57,8 +57,6 @@ RowRuns row_runs(const cv::Mat& m, int y, int min_run) {
   return r;
 }
 
-
-
 }  // namespace
 
 SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
@@ -110,9 +108,10 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   // Torso: inner runs where sleeves stand apart, the whole extent elsewhere.
   std::vector<double> torso(H, 0);
   for (int y = 0; y < H; ++y) torso[y] = rows[y].count >= 3 ? rows[y].inner_hi - rows[y].inner_lo + 1 : extent[y];
-  // The underarm (or a sleeveless garment's armhole bottom): the lowest row in the top 60% below
-  // which the torso's side runs steeper than 45 degrees over 3% of the height (the sleeve's
-  // underside, the armhole curve, the shoulder line); 0 when there is none (skirts, trousers).
+  // The underarm (or a sleeveless garment's armhole bottom): the lowest row in the top 60% whose
+  // torso extent differs by a quarter from the row a tenth of the height below (sleeves wider
+  // above it, straps narrower); compared over that span so a slightly askew armhole still counts.
+  // 0 when there is none (skirts, trousers: they widen gently from the waist).
   const int k = std::max(2, H / 10);
   int underarm = 0;
   for (int y = 3 * H / 5; y >= 0; --y)

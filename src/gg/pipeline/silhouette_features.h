@@ -1,7 +1,8 @@
-// Shape features of a garment silhouette that survive framing (crop, margins, image aspect, scale):
-// the bounding box's aspect, the row-width profile, leg and arm gaps (trouser legs, sleeves hanging
-// apart from the body), the neck dip, top and hem widths and left-right symmetry, computed the same
-// way from an image mask and from a template's projected front silhouette.
+// Shape features of a garment silhouette that survive framing (crop, margins, image aspect, scale)
+// and how it was laid: the bounding box's aspect and row profile, proportions against the body
+// (length, flare, underarm depth, torso profile), where sleeves end, leg gap and crotch notch, neck,
+// top and hem widths, symmetry; computed the same way from an image mask and from a template's
+// projected front silhouette (docs/PATTERNS.md, `--template auto`).
 #pragma once
 
 #include <array>

@@ -161,7 +161,7 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
       if (strapped) d = std::min(d, feature_distance(target_strapless, silhouette_features(without_thin_straps(front))));
       // Long sleeves in the picture: also with the sleeves hanging lower.
       if (sleeved && target.sleeve_end >= 0.6)
-        d = std::min(d, feature_distance(target, silhouette_features(lower_sleeves(front, 35.0))));
+        for (const double deg : {20.0, 40.0}) d = std::min(d, feature_distance(target, silhouette_features(lower_sleeves(front, deg))));
       const double typicality =
           kTypical * std::max(0.0, usual.length_ratio - tf.length_ratio) + kTypicalFlare * std::max(0.0, usual.flare - tf.flare);
       return d + typicality + prior(values) + kind_cost;
