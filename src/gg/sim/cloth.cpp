@@ -3,6 +3,7 @@
 #include "gg/sim/cloth.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -415,24 +416,32 @@ void ClothSolver::Impl::solve_bending(double dt) {
 void ClothSolver::Impl::rebuild_self_pairs(double radius) {
   const int nv = static_cast<int>(x.rows());
   const double cell = radius;
-  const int table = 2 * nv + 1;
+  // A power-of-two table (a mask, not a division, per lookup); which cells share a bucket does
+  // not change the pairs, only which candidates the distance test rejects.
+  const int table = static_cast<int>(std::bit_ceil(static_cast<unsigned>(2 * nv + 1)));
   auto hash = [&](long long cx, long long cy, long long cz) {
-    const long long h = (cx * 92837111LL) ^ (cy * 689287499LL) ^ (cz * 283923481LL);
-    return static_cast<int>(std::llabs(h) % table);
+    const unsigned long long h = static_cast<unsigned long long>((cx * 92837111LL) ^ (cy * 689287499LL) ^ (cz * 283923481LL));
+    return static_cast<int>((h ^ (h >> 29)) & static_cast<unsigned long long>(table - 1));
   };
-  auto cell_of = [&](int i, int k) { return static_cast<long long>(std::floor(x(i, k) / cell)); };
+  // Each vertex's cell, computed once.
+  std::vector<std::array<long long, 3>> cells(nv);
+  for (int i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) cells[i][k] = static_cast<long long>(std::floor(x(i, k) / cell));
   cell_start.assign(table + 1, 0);
   cell_entries.resize(nv);
-  for (int i = 0; i < nv; ++i) ++cell_start[hash(cell_of(i, 0), cell_of(i, 1), cell_of(i, 2))];
+  std::vector<int> bucket(nv);
+  for (int i = 0; i < nv; ++i) ++cell_start[bucket[i] = hash(cells[i][0], cells[i][1], cells[i][2])];
   for (int k = 0; k < table; ++k) cell_start[k + 1] += cell_start[k];
-  for (int i = nv - 1; i >= 0; --i) {
-    cell_entries[--cell_start[hash(cell_of(i, 0), cell_of(i, 1), cell_of(i, 2))]] = i;
-  }
+  for (int i = nv - 1; i >= 0; --i) cell_entries[--cell_start[bucket[i]]] = i;
   self_pairs.clear();
   self_min.clear();
   const double r2 = radius * radius;
+  // Candidates of one vertex i, sorted by j and deduplicated (hash collisions can list a cell
+  // twice): the pairs come out sorted by (i, j), a fixed order.
+  std::vector<std::pair<int, double>> near;
   for (int i = 0; i < nv; ++i) {
-    const long long cx = cell_of(i, 0), cy = cell_of(i, 1), cz = cell_of(i, 2);
+    const long long cx = cells[i][0], cy = cells[i][1], cz = cells[i][2];
+    near.clear();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -444,24 +453,16 @@ void ClothSolver::Impl::rebuild_self_pairs(double radius) {
             const double rest_d = (rest.row(i) - rest.row(j)).norm();
             const double dmin = std::min(self_thickness, rest_d);
             if (dmin <= 0) continue;
-            self_pairs.emplace_back(i, j);
-            self_min.push_back(dmin);
+            near.emplace_back(j, dmin);
           }
         }
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      if (k > 0 && near[k].first == near[k - 1].first) continue;
+      self_pairs.emplace_back(i, near[k].first);
+      self_min.push_back(near[k].second);
+    }
   }
-  // Hash collisions can list a pair twice; sort and deduplicate for a fixed order.
-  std::vector<int> idx(self_pairs.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return self_pairs[a] < self_pairs[b]; });
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<double> mins;
-  for (int k : idx) {
-    if (!pairs.empty() && pairs.back() == self_pairs[k]) continue;
-    pairs.push_back(self_pairs[k]);
-    mins.push_back(self_min[k]);
-  }
-  self_pairs.swap(pairs);
-  self_min.swap(mins);
 }
 
 void ClothSolver::Impl::solve_self_collision() {
