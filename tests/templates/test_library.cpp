@@ -20,6 +20,34 @@ double tri_area2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen
   return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
 }
 
+// Relaxed around the body proxy: front and back a body's depth apart where the torso is (the
+// chest of tops, dresses and jackets, the hips of skirts, 8 cm below the waistband of trousers
+// and shorts: not the ~10 cm the seam rounding gives, nor the 7-14 cm of a relaxation that pushed
+// the cloth through itself), and the legs tubes around the proxy's legs (at least half as deep
+// as wide halfway between crotch and hem; a flattened leg is ~25%).
+void expect_body_depth(const GarmentKind& k, const gg::TriMesh& m) {
+  const Eigen::Vector3d hi = m.V.colwise().maxCoeff();
+  const bool legwear = k.kind == "trousers";
+  const double level = legwear ? hi.y() - 0.08 : k.kind == "skirt" ? hi.y() - 0.2 : hi.y() - 0.25;
+  Eigen::AlignedBox2d torso;  // (x, z)
+  for (int v = 0; v < m.V.rows(); ++v)
+    if (std::abs(m.V(v, 1) - level) < 0.03 && std::abs(m.V(v, 0)) < 0.15) torso.extend(Eigen::Vector2d(m.V(v, 0), m.V(v, 2)));
+  ASSERT_FALSE(torso.isEmpty());
+  EXPECT_GE(torso.sizes().y(), 0.18) << "depth at y = " << level;
+  EXPECT_LE(torso.sizes().y(), 0.36) << "depth at y = " << level;
+  if (!legwear) return;
+  double crotch = hi.y();  // the lowest point on the centre line (the legs are either side of it)
+  for (int v = 0; v < m.V.rows(); ++v)
+    if (std::abs(m.V(v, 0)) < 0.02) crotch = std::min(crotch, m.V(v, 1));
+  for (const double side : {-1.0, 1.0}) {
+    Eigen::AlignedBox2d leg;
+    for (int v = 0; v < m.V.rows(); ++v)
+      if (std::abs(m.V(v, 1) - 0.5 * crotch) < 0.02 && side * m.V(v, 0) > 0) leg.extend(Eigen::Vector2d(m.V(v, 0), m.V(v, 2)));
+    ASSERT_FALSE(leg.isEmpty());
+    EXPECT_GE(leg.sizes().y(), 0.5 * leg.sizes().x()) << "leg " << side << " at y = " << 0.5 * crotch;
+  }
+}
+
 // Every property a built-in template promises (the "done when" list, less the hang).
 void check_template(const GarmentKind& k, const SewnGarment& g, const std::string& what) {
   SCOPED_TRACE(what);
@@ -46,23 +74,7 @@ void check_template(const GarmentKind& k, const SewnGarment& g, const std::strin
   EXPECT_LT(hi.y(), 1.6);
   EXPECT_NEAR(lo.x() + hi.x(), 0.0, 1e-9);
   EXPECT_GT(hi.y() - lo.y(), hi.z() - lo.z());
-  // Relaxed around the body proxy: front and back a body's depth apart where the torso is (the
-  // chest of tops, dresses and jackets, the hips of skirts and trousers), not the ~10 cm the seam
-  // rounding gives.
-  // Trousers: below the waist, where the hips are; their bar is lower because trousers whose
-  // waist is nearly their hip width slip down the proxy in the last frames and keep ~14 cm.
-  const bool legwear = k.kind == "trousers";
-  const double level = legwear ? hi.y() - 0.08 : k.kind == "skirt" ? hi.y() - 0.2 : hi.y() - 0.25;
-  double zlo = 1e9, zhi = -1e9;
-  for (int v = 0; v < m.V.rows(); ++v)
-    if (std::abs(m.V(v, 1) - level) < 0.03 && std::abs(m.V(v, 0)) < 0.15) zlo = std::min(zlo, m.V(v, 2)), zhi = std::max(zhi, m.V(v, 2));
-  // Known exception: the polo's band collar self-intersects in the relaxation at some
-  // measurements (chest above ~120 cm) with or without the body, and then its rest shape stays
-  // the seam rounding's (~15 cm deep).
-  if (k.name != "polo-shirt") {
-    EXPECT_GE(zhi - zlo, legwear ? 0.12 : 0.18) << "depth at y = " << level;
-  }
-  EXPECT_LE(zhi - zlo, 0.36) << "depth at y = " << level;
+  expect_body_depth(k, m);
   // Front faces +Z: the outward normals of each panel's faces sum along its placement.
   Eigen::MatrixX3d group_normal = Eigen::MatrixX3d::Zero(static_cast<int>(m.group_names.size()), 3);
   for (int f = 0; f < m.num_faces(); ++f) {
@@ -130,6 +142,28 @@ TEST(Library, RandomParametersWithinRanges) {
       std::string what = k.name;
       for (const auto& [n, x] : v) what += " " + n + "=" + std::to_string(x);
       check_template(k, make_garment(k, v, 3.0), what);
+    }
+  }
+}
+
+// The depth bars at the default 2 cm particle distance too (the other tests use 3 cm): finer
+// cloth is more easily pushed through itself by the growing proxy. Every garment at its defaults;
+// seeded draws within the documented ranges for the trousers, the shorts and the polo, whose
+// rest shapes stayed flat at 2 cm (a wider sweep is in docs/PERFORMANCE.md).
+TEST(Library, BodyDepthAtTwoCentimetres) {
+  std::mt19937 rng(23);
+  for (const GarmentKind& k : garment_library()) {
+    const int draws = k.kind == "trousers" || k.name == "polo-shirt" ? 2 : 1;
+    for (int draw = 0; draw < draws; ++draw) {
+      ParameterValues v;
+      if (draw > 0)
+        for (const GarmentParameter& p : k.parameters) v[p.name] = std::uniform_real_distribution<double>(p.min, p.max)(rng);
+      std::string what = k.name;
+      for (const auto& [n, x] : v) what += " " + n + "=" + std::to_string(x);
+      SCOPED_TRACE(what);
+      const gg::TriMesh m = make_garment(k, v, 2.0).mesh;
+      EXPECT_EQ(gg::count_self_intersections(m.V, m.F), 0);
+      expect_body_depth(k, m);
     }
   }
 }

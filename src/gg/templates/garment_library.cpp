@@ -325,9 +325,9 @@ Pattern make_legwear(const std::string& name, const ParameterValues& v) {
   return pat;
 }
 
-// Trousers' body: waist and hips, the torso cut just above the crotch, and a leg along each
-// trouser leg from the crotch to just above the hem (80% of the leg tube's radius, at most an
-// adult's thigh and calf).
+// Trousers' body: waist and hips, the torso cut where the crotch seam still reaches under it,
+// and a leg along each trouser leg from the crotch to just above the hem (80% of the leg tube's
+// radius, at most an adult's thigh and calf).
 BodyProxy legwear_proxy(const ParameterValues& v) {
   BodyProxy b;
   const double H = v.at("length"), cy = H - v.at("rise"), g = 4, g2 = 2.5;
@@ -338,11 +338,31 @@ BodyProxy legwear_proxy(const ParameterValues& v) {
   b.shape.hip_girth = clamp_shape(std::min(std::max(waist + 0.1, v.at("hip") / 100 - 0.06), v.at("hip") / 100 + 0.06), 0.75, 1.45);
   b.anchor = BodyProxy::Anchor::kWaist;
   b.anchor_y = H - 2;
-  b.top_y = H + 2;
   b.cut_below = true;
+  // The torso above the waistband too (to the lower ribs): cut just above it, the growing proxy
+  // pushed the waistband up over the cut and the back of the garment through its front.
+  b.top_y = H + 20;
+  // The crotch seam runs from the front waist down, under the torso and up to the back waist, and
+  // the pattern gives it 2 (rise - g2): the front and back centre lines. It must cover the torso's
+  // depth plus twice the drop from the waist to the torso's cut (with 5% to spare), or the
+  // growing torso lifts the crotch and pushes the cloth through itself (the shorts' back through
+  // their front, trousers slipping down the hips to ~14 cm deep). So the torso ends where the
+  // crotch seam still reaches under it, its depth measured on the proxy a centimetre above the
+  // cut, and the legs below it; at most at the crotch's height + 4 cm.
+  const double crotch_seam = 0.95 * 2 * (v.at("rise") - g2);
   b.bottom_y = cy + 4;
+  for (int it = 0; it < 3; ++it) {
+    const BodyProxyField field(b);
+    double z0 = 1e9, z1 = -1e9;
+    for (double z = -40; z <= 40; z += 0.5)
+      if (field(Eigen::Vector3d(0, (b.bottom_y + 1) / 100, z / 100)) < 0) z0 = std::min(z0, z), z1 = std::max(z1, z);
+    b.bottom_y = std::max(cy + 4, H - 0.5 * (crotch_seam - (z1 > z0 ? z1 - z0 : 0.0)));
+  }
   const double xo = xh + (xhip - xh) * std::clamp(cy / (H - hd), 0.0, 1.0);  // outseam at the crotch
-  const double ra = std::min(8.5, 0.8 * (xo - g2) / std::numbers::pi), rb = std::min(6.0, 0.8 * (xh - g) / std::numbers::pi);
+  // The hem's end of the leg at most a thigh's radius just below the crotch, a calf's at a
+  // trouser's length below it.
+  const double rb_max = 8.5 - 2.5 * std::clamp(cy / 70.0, 0.0, 1.0);
+  const double ra = std::min(8.5, 0.8 * (xo - g2) / std::numbers::pi), rb = std::min(rb_max, 0.8 * (xh - g) / std::numbers::pi);
   for (const double sx : {1.0, -1.0})
     b.limbs.push_back({Eigen::Vector3d(sx * 0.5 * (g2 + xo), cy + 5, 0), Eigen::Vector3d(sx * 0.5 * (g + xh), 1.5, 0), ra, rb});
   return b;

@@ -84,11 +84,26 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
     std::vector<double> sorted(l.data(), l.data() + l.size());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double median = sorted[sorted.size() / 2];
-    std::vector<Eigen::AlignedBox2d> box(m.group_names.size());
-    for (int f = 0; f < m.num_faces(); ++f)
-      for (int k = 0; k < 3; ++k) box[m.face_group(f)].extend(m.UV.row(m.FUV(f, k)).transpose());
-    for (std::size_t g = 0; g < box.size(); ++g)
-      narrow[g] = !box[g].isEmpty() && box[g].sizes().minCoeff() / uv_scale / 100.0 < 4 * median;
+    // A panel's width in the pattern (UV) layout: twice its area over its outline's length (a
+    // band's height, half a square's side). A bounding box would call a band collar that follows
+    // a deep neckline wide, count its end creases as folds and reject every relaxed state.
+    const std::size_t ng = m.group_names.size();
+    std::vector<double> area(ng, 0), outline(ng, 0);
+    std::map<std::pair<int, int>, int> uv_edges;  // UV edge -> the faces on it (one: the outline)
+    std::vector<int> group_of_uv(m.UV.rows(), 0);
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const Eigen::Vector2d a = m.UV.row(m.FUV(f, 0)), b = m.UV.row(m.FUV(f, 1)), c = m.UV.row(m.FUV(f, 2));
+      area[m.face_group(f)] += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+      for (int k = 0; k < 3; ++k) {
+        const int u = m.FUV(f, k), w = m.FUV(f, (k + 1) % 3);
+        ++uv_edges[{std::min(u, w), std::max(u, w)}];
+        group_of_uv[u] = m.face_group(f);
+      }
+    }
+    for (const auto& [e, n] : uv_edges)
+      if (n == 1) outline[group_of_uv[e.first]] += (m.UV.row(e.first) - m.UV.row(e.second)).norm();
+    for (std::size_t g = 0; g < ng; ++g)
+      narrow[g] = outline[g] > 0 && 2 * area[g] / outline[g] / uv_scale / 100.0 < 4 * median;
   }
   std::vector<std::pair<int, int>> hinges;  // face pairs of the interior edges, not on narrow panels
   {
