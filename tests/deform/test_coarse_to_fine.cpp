@@ -10,6 +10,7 @@
 #include "gg/deform/losses/render_terms.h"
 #include "gg/mesh/garment_shapes.h"
 #include "gg/mesh/primitives.h"
+#include "gg/mesh/quality.h"
 #include "gg/render/render_loss_2d.h"
 
 namespace {
@@ -104,6 +105,74 @@ TEST(CoarseToFine, GuideSamplesDrawnOnceAndMeshSamplesHeld) {
   EXPECT_THROW(gg::ChamferTerm(guide.V, guide.F, mesh.F, bad), gg::InvalidInputError);
 }
 
+TEST(CoarseToFine, CoarseViewCountIsDrawnWhileCoarse) {
+  const gg::TriMesh guide = gg::make_icosphere(0.9, 3);
+  const gg::TriMesh mesh = gg::make_icosphere(0.7, 2);
+  gg::RenderLossOptions o;
+  o.views = 3;
+  gg::Rng cam_rng(3);
+  gg::RenderLossOptions bank_options;
+  bank_options.views = 6;
+  const std::vector<gg::Camera> cams = gg::RenderLoss2D(guide.F, bank_options).sample_views(cam_rng);
+  const auto fine = bank_of(guide, cams, 48), coarse = bank_of(guide, cams, 24);
+  gg::MultiViewRenderTerm term(mesh.F, o, fine, coarse);
+  term.set_coarse_views(1);
+  gg::LossLog log;
+  gg::Rng rng(5);
+  const gg::LossState st{mesh.V, no_jacobians, 0, &rng, nullptr};
+  const double e = term.value_and_gradient(st, nullptr, log);
+  // One draw from the stream, against the coarse bank.
+  gg::Rng rng2(5);
+  const gg::TargetView& one = coarse[std::size_t(rng2.next() % coarse.size())];
+  gg::RenderLoss2D direct(mesh.F, o);
+  EXPECT_DOUBLE_EQ(e, direct.value_and_grad(mesh.V, {one}, nullptr));
+  EXPECT_EQ(rng.next(), rng2.next());  // the term drew exactly one view
+  // Full size: o.views draws again.
+  term.use_coarse(false);
+  gg::Rng rng3(5), rng4(5);
+  const gg::LossState st3{mesh.V, no_jacobians, 0, &rng3, nullptr};
+  term.value_and_gradient(st3, nullptr, log);
+  for (int k = 0; k < o.views; ++k) rng4.next();
+  EXPECT_EQ(rng3.next(), rng4.next());
+  EXPECT_THROW(term.set_coarse_views(-1), gg::InvalidInputError);
+}
+
+TEST(CoarseToFine, CoarseChamferSamplesUseASubsetOfTheGuideUntilSwitched) {
+  const gg::TriMesh guide = gg::make_icosphere(1.1, 3);
+  const gg::TriMesh mesh = gg::make_icosphere(0.8, 2);
+  auto eval = [&](gg::ChamferTerm& t, gg::Rng& rng, gg::LossLog& log) {
+    const gg::LossState st{mesh.V, no_jacobians, 0, &rng, nullptr};
+    return t.value_and_gradient(st, nullptr, log);
+  };
+  gg::ChamferTermOptions co;
+  co.mesh_samples = co.guide_samples = 400;
+  co.guide_resample_every = 0;
+  co.coarse_mesh_samples = co.coarse_guide_samples = 50;
+  gg::ChamferTerm term(guide.V, guide.F, mesh.F, co);
+  EXPECT_TRUE(term.coarse());
+  // The same stream with full counts: a different value (other sample counts) until switched,
+  // then the full term's draws differ only by the mesh samples drawn meanwhile.
+  gg::Rng rng(9);
+  gg::LossLog log;
+  const double coarse_value = eval(term, rng, log);
+  gg::ChamferTermOptions fo = co;
+  fo.coarse_mesh_samples = fo.coarse_guide_samples = 0;
+  gg::ChamferTerm full(guide.V, guide.F, mesh.F, fo);
+  EXPECT_FALSE(full.coarse());
+  gg::Rng rng2(9);
+  gg::LossLog log2;
+  const double full_value = eval(full, rng2, log2);
+  EXPECT_NE(coarse_value, full_value);
+  // Both share the guide draw (the coarse term uses its first 50 samples): after switching, the
+  // coarse term evaluates the full guide, so with the same mesh samples the two agree.
+  term.use_coarse(false);
+  gg::Rng a(21), b(21);
+  EXPECT_DOUBLE_EQ(eval(term, a, log), eval(full, b, log2));
+  gg::ChamferTermOptions bad = co;
+  bad.coarse_mesh_samples = -1;
+  EXPECT_THROW(gg::ChamferTerm(guide.V, guide.F, mesh.F, bad), gg::InvalidInputError);
+}
+
 TEST(CoarseToFine, DeformationSwitchesToFullSizeViewsWhenItConverges) {
   gg::set_verbosity(gg::Verbosity::kQuiet);
   const gg::TriMesh templ = gg::make_tshirt_mesh({.edge_length = 0.06});
@@ -132,6 +201,10 @@ TEST(CoarseToFine, DeformationSwitchesToFullSizeViewsWhenItConverges) {
   const double after = r.history[std::size_t(s + 1)].terms.at("2d");
   EXPECT_LT(after, 3.0 * before);
   EXPECT_GT(after, before / 3.0);
+  // The polish after the last iteration (default polish_min_angle 30) never lowers the smallest
+  // angle, and the result carries what it reports (angles survive the similarity to the guide).
+  EXPECT_GE(r.polish.min_angle_after, r.polish.min_angle_before);
+  EXPECT_NEAR(gg::triangle_min_angles(r.V, templ.F).minCoeff(), r.polish.min_angle_after, 1e-6);
 }
 
 }  // namespace

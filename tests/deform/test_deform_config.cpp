@@ -46,6 +46,9 @@ TEST(DeformConfig, ValuesThatDoNotFitTheirTypeAreRefused) {
            {R"({"weights": {"bogus": 1}})", "unknown loss weight 'bogus'"},
            {R"({"embed_every": 0})", "embed_every must be >= 1"},
            {R"({"rollback_lr_factor": 2})", "rollback_lr_factor"},
+           {R"({"polish_min_angle": 60})", "polish_min_angle must be in [0, 60)"},
+           {R"({"coarse_samples": 8})", "coarse_samples 0 or >= 16"},
+           {R"({"coarse_views": -1})", "coarse_views >= 0"},
        }) {
     const std::string m = load_error(json);
     EXPECT_NE(m.find(text), std::string::npos) << json << " -> '" << m << "'";

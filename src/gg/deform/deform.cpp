@@ -1,5 +1,7 @@
 #include "gg/deform/deform.h"
 
+#include "gg/mesh/quality.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -133,9 +135,13 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
   // fit (43K-face T-shirt IoU 0.957 against 0.971 with fresh ones, docs/PERFORMANCE.md).
   const int guide_resample_every =
       cfg.guide_resample_every >= 0 ? cfg.guide_resample_every : (V0.rows() > cfg.guide_samples ? 1 : 0);
+  // Coarse sample counts only where there is a coarse phase (the convergence stop ends it).
+  const int coarse_samples = cfg.stop_window > 0 ? cfg.coarse_samples : 0;
   objective.add(std::make_unique<ChamferTerm>(
-      G, GF, F, ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples, guide_resample_every,
-                                  cfg.mesh_resample_every}, std::move(protected_faces)));
+      G, GF, F,
+      ChamferTermOptions{cfg.mesh_samples, cfg.guide_samples, guide_resample_every, cfg.mesh_resample_every,
+                         std::min(coarse_samples, cfg.mesh_samples), std::min(coarse_samples, cfg.guide_samples)},
+      std::move(protected_faces)));
   objective.add(std::make_unique<LaplacianLoss>(V0, F));
   objective.add(std::make_unique<TriangleLoss>(V0, F));
   if (!loops.empty()) objective.add(std::make_unique<OpeningLoss>(V0, loops));
@@ -172,7 +178,9 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
         }
       }
     }, 1);
-    objective.add(std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank), std::move(coarse_bank)));
+    auto term = std::make_unique<MultiViewRenderTerm>(F, ropts, std::move(bank), std::move(coarse_bank));
+    if (coarse) term->set_coarse_views(cfg.coarse_views);
+    objective.add(std::move(term));
     objective.add_seconds("guide_views", seconds_since(t0));
   }
   if (silhouette) {
@@ -274,9 +282,12 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
                               .iou_change = cfg.stop_iou_change,
                               .min_iterations = cfg.stop_min_iterations});
   auto decay_start = std::make_shared<int>(-1);
-  MultiViewRenderTerm* render_term = nullptr;  // coarse views until phase 0 ends
-  for (const auto& term : objective.terms())
+  MultiViewRenderTerm* render_term = nullptr;  // coarse views and samples until phase 0 ends
+  ChamferTerm* chamfer_term = nullptr;
+  for (const auto& term : objective.terms()) {
     if (auto* r = dynamic_cast<MultiViewRenderTerm*>(term.get())) render_term = r;
+    if (auto* c = dynamic_cast<ChamferTerm*>(term.get())) chamfer_term = c;
+  }
   if (stop_on_convergence) {
     const double final_factor = cfg.cd_decay_final;
     const int length = cfg.cd_decay_length;
@@ -363,6 +374,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
           *decay_start = it + 1;
           monitor.restart();
           if (render_term) render_term->use_coarse(false);
+          if (chamfer_term) chamfer_term->use_coarse(false);
         }
       } else if (decayed) {
         if (monitor.add(total, iou)) {
@@ -386,6 +398,11 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     result.failed_numerically = true;
   }
   progress.finish(result.history.empty() ? result.stop_reason : format_status(result.history.back()));
+  if (cfg.polish_min_angle > 0.0 && !result.failed_numerically) {
+    result.polish = timer.time("polish", [&] { return relax_slivers(V, F, {.min_angle_deg = cfg.polish_min_angle}); });
+  } else {
+    result.polish.min_angle_before = result.polish.min_angle_after = triangle_min_angles(V, F).minCoeff();
+  }
 
   // --- back to the template's layout and the guide's frame ---------------------------------
   const Eigen::VectorXd ratios = opening.relative_ratios(V);

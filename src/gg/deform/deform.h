@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gg/deform/deform_config.h"
+#include "gg/mesh/relax_slivers.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/objective.h"
 #include "gg/mesh/tri_mesh.h"
@@ -57,6 +58,9 @@ struct DeformResult {
   int num_components = 0;    // pieces of the (welded) template, one pinned vertex each
   int num_openings = 0;      // boundary loops of the welded template
   std::vector<double> opening_ratio;  // per opening, (area/perimeter^2) relative to the template
+  // The clean-up of badly shaped triangles after the last iteration (DeformConfig::polish_min_angle;
+  // moved_vertices 0 and both angles equal when it is off or found nothing to do).
+  SliverRelaxResult polish;
   nlohmann::json timings;    // seconds per phase and per loss term
 };
 

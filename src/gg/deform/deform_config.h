@@ -66,6 +66,15 @@ struct DeformConfig {
   // first converges at full Chamfer weight, the 2D views are rendered at this size instead of
   // view_size (from a second bank of guide renders from the same cameras).
   int coarse_view_size = 128;
+  // ... and with this many views per iteration (0 = views), and this many Chamfer samples on the
+  // mesh and on the guide (0 = mesh_samples and guide_samples).
+  int coarse_views = 0;
+  int coarse_samples = 0;
+
+  // After the last iteration, vertices of triangles whose smallest angle is below this many degrees
+  // move toward their neighbours' centroid where that raises the angle (gg/mesh/relax_slivers.h;
+  // openings and boundaries stay); 0 = off.
+  double polish_min_angle = 30.0;
 
   // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by
   // `rollback_lr_factor`, at most `max_rollbacks` times.

@@ -39,6 +39,11 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   }
   j["convergence_trace"] = trace;
   j["rollbacks"] = r.rollbacks;
+  j["polish"] = {{"moved_vertices", r.polish.moved_vertices},
+                 {"faces_below_before", r.polish.faces_below_before},
+                 {"faces_below_after", r.polish.faces_below_after},
+                 {"min_angle_before_deg", r.polish.min_angle_before},
+                 {"min_angle_after_deg", r.polish.min_angle_after}};
   j["preparation"] = r.preparation;
   j["solver"] = r.solver;
   j["components"] = r.num_components;

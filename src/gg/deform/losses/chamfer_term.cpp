@@ -1,5 +1,7 @@
 #include "gg/deform/losses/chamfer_term.h"
 
+#include <algorithm>
+
 #include "gg/core/errors.h"
 #include "gg/geometry/sample_surface.h"
 
@@ -14,25 +16,47 @@ ChamferTerm::ChamferTerm(const Eigen::Ref<const MatX3d>& G, const Eigen::Ref<con
       F_(F),
       options_(options) {
   if (options.mesh_samples < 1 || options.guide_samples < 1 || options.guide_resample_every < 0 ||
-      options.mesh_resample_every < 1) {
-    throw InvalidInputError("chamfer term: sample counts must be positive and guide_resample_every >= 0, mesh_resample_every >= 1");
+      options.mesh_resample_every < 1 || options.coarse_mesh_samples < 0 || options.coarse_guide_samples < 0) {
+    throw InvalidInputError("chamfer term: sample counts must be positive (coarse counts >= 0) and guide_resample_every >= 0, mesh_resample_every >= 1");
   }
+  coarse_ = options.coarse_mesh_samples > 0 || options.coarse_guide_samples > 0;
+  coarse_chamfer_.set_protected_faces(protected_faces);
   chamfer_.set_protected_faces(std::move(protected_faces));
+}
+
+void ChamferTerm::use_coarse(bool coarse) {
+  if (coarse != coarse_) redraw_mesh_ = true;
+  coarse_ = coarse;
+}
+
+void ChamferTerm::draw_guide(const LossState& state) {
+  const int full = options_.guide_samples;
+  const int small = options_.coarse_guide_samples > 0 ? std::min(options_.coarse_guide_samples, full) : full;
+  if (options_.guide_resample_every > 0) {
+    // Drawn anew regularly: as many as the phase needs.
+    chamfer_.set_guide_points(sample_surface(G_, GF_, coarse_ ? small : full, *state.rng).points);
+    return;
+  }
+  const SurfaceSamples gs = sample_surface(G_, GF_, full, *state.rng);
+  chamfer_.set_guide_points(gs.points);
+  if (small < full) coarse_chamfer_.set_guide_points(gs.points.topRows(small));
 }
 
 double ChamferTerm::value_and_gradient(const LossState& state, MatX3d* grad, LossLog& log) {
   if (!state.rng) throw InvalidInputError("chamfer term: needs a random stream for its samples");
   const double w_cd = state.weight("cd"), w_cdrev = state.weight("cdrev");
   const int every = options_.guide_resample_every;
-  if (evaluations_ == 0 || (every > 0 && evaluations_ % every == 0)) {
-    const SurfaceSamples gs = sample_surface(G_, GF_, options_.guide_samples, *state.rng);
-    chamfer_.set_guide_points(gs.points);
-  }
-  if (evaluations_ % options_.mesh_resample_every == 0) {
-    mesh_samples_ = sample_surface(state.V, F_, options_.mesh_samples, *state.rng);
+  if (evaluations_ == 0 || (every > 0 && evaluations_ % every == 0)) draw_guide(state);
+  if (redraw_mesh_ || evaluations_ % options_.mesh_resample_every == 0) {
+    const int n = coarse_ && options_.coarse_mesh_samples > 0 ? options_.coarse_mesh_samples : options_.mesh_samples;
+    mesh_samples_ = sample_surface(state.V, F_, n, *state.rng);
+    redraw_mesh_ = false;
   }
   ++evaluations_;
-  const ChamferValue cv = chamfer_.evaluate(state.V, F_, mesh_samples_, {w_cd, w_cdrev}, grad, &hints_);
+  const bool subset = coarse_ && every == 0 && options_.coarse_guide_samples > 0 &&
+                      options_.coarse_guide_samples < options_.guide_samples;
+  const ChamferLoss& loss = subset ? coarse_chamfer_ : chamfer_;
+  const ChamferValue cv = loss.evaluate(state.V, F_, mesh_samples_, {w_cd, w_cdrev}, grad, &hints_);
   log["cd"] = cv.forward;
   log["cdrev"] = cv.reverse;
   log["skipped"] = cv.num_skipped;

@@ -19,6 +19,10 @@ struct ChamferTermOptions {
   // Mesh samples (faces and barycentric coordinates; their points follow V) are drawn anew every
   // this many evaluations. The previous evaluation's nearest neighbours seed the searches.
   int mesh_resample_every = 1;
+  // Sample counts while use_coarse(true) (coarse to fine; 0 = the full counts). A guide drawn
+  // once gives the coarse phase the first coarse_guide_samples of its samples.
+  int coarse_mesh_samples = 0;
+  int coarse_guide_samples = 0;
 };
 
 // A LossTerm named "chamfer" over positions with the weights "cd" and "cdrev"; logs both
@@ -34,11 +38,19 @@ class ChamferTerm : public LossTerm {
   // Needs state.rng (InvalidInputError otherwise).
   double value_and_gradient(const LossState& state, MatX3d* grad, LossLog& log) override;
 
+  // Switches between the coarse and the full sample counts (starts coarse when the options give
+  // coarse counts). The next evaluation draws its mesh samples anew.
+  void use_coarse(bool coarse);
+  bool coarse() const { return coarse_; }
+
  private:
+  void draw_guide(const LossState& state);
+
   MatX3d G_;
   MatX3i GF_, F_;
   ChamferTermOptions options_;
-  ChamferLoss chamfer_;
+  ChamferLoss chamfer_, coarse_chamfer_;  // the second: the coarse subset of a guide drawn once
+  bool coarse_ = false, redraw_mesh_ = false;
   long evaluations_ = 0;
   SurfaceSamples mesh_samples_;
   ChamferHints hints_;

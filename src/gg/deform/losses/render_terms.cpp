@@ -23,10 +23,16 @@ void MultiViewRenderTerm::use_coarse(bool coarse) {
   coarse_ = coarse;
 }
 
+void MultiViewRenderTerm::set_coarse_views(int views) {
+  if (views < 0) throw InvalidInputError("2d term: coarse views must be >= 0");
+  coarse_views_ = views;
+}
+
 double MultiViewRenderTerm::unweighted(const LossState& state, MatX3d* grad, LossLog&) {
   if (!state.rng) throw InvalidInputError("2d term: needs a random stream to draw its views");
   std::vector<const TargetView*> targets;
-  for (int k = 0; k < loss_.options().views; ++k) {
+  const int views = coarse_ && coarse_views_ > 0 ? coarse_views_ : loss_.options().views;
+  for (int k = 0; k < views; ++k) {
     const std::size_t i = std::size_t(state.rng->next() % bank_.size());
     targets.push_back(coarse_ ? &coarse_bank_[i] : &bank_[i]);
   }

@@ -26,6 +26,8 @@ class MultiViewRenderTerm : public WeightedLossTerm {
   // when there is one.
   void use_coarse(bool coarse);
   bool coarse() const { return coarse_; }
+  // Views drawn per evaluation while coarse (0 = options.views).
+  void set_coarse_views(int views);
 
  protected:
   // Needs state.rng (InvalidInputError otherwise).
@@ -35,6 +37,7 @@ class MultiViewRenderTerm : public WeightedLossTerm {
   RenderLoss2D loss_;
   std::vector<TargetView> bank_, coarse_bank_;
   bool coarse_ = false;
+  int coarse_views_ = 0;
 };
 
 // A LossTerm named "sil" over positions: RenderLoss2D::silhouette_loss against `mask`
