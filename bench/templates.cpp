@@ -36,32 +36,33 @@ void BM_MakeGarment(benchmark::State& state) {
 }
 BENCHMARK(BM_MakeGarment)->ArgsProduct({benchmark::CreateDenseRange(0, 11, 1), {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
-void BM_RankTemplates(benchmark::State& state) {
-  // A T-shirt's silhouette, 320 px tall.
+// A symmetric garment silhouette, 320 px square: `half` is its right half from the centre top to
+// the centre bottom, mirrored about x = 160.
+cv::Mat mirrored_mask(const std::vector<cv::Point>& half) {
   cv::Mat mask = cv::Mat::zeros(320, 320, CV_8U);
-  const std::vector<cv::Point> half = {{0, 10}, {30, 0}, {70, 10}, {140, 60}, {115, 105}, {85, 80}, {88, 300}, {0, 300}};
   std::vector<cv::Point> poly;
   for (const auto& p : half) poly.emplace_back(160 + p.x, p.y + 10);
   for (auto it = half.rbegin() + 1; it + 1 != half.rend(); ++it) poly.emplace_back(160 - it->x, it->y + 10);
   cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
+  return mask;
+}
+
+void rank(benchmark::State& state, const cv::Mat& mask) {
   std::vector<gg::TemplateMatch> r;
   for (auto _ : state) r = gg::rank_library_templates(mask);
   state.SetLabel(r.front().name);
+}
+
+void BM_RankTemplates(benchmark::State& state) {
+  // A T-shirt's silhouette, 320 px tall.
+  rank(state, mirrored_mask({{0, 10}, {30, 0}, {70, 10}, {140, 60}, {115, 105}, {85, 80}, {88, 300}, {0, 300}}));
 }
 BENCHMARK(BM_RankTemplates)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_RankTemplatesLongSleeves(benchmark::State& state) {
   // A long-sleeve shirt with its arms hanging steeply, 320 px tall: the sleeved garments are also
   // compared with their sleeves swung down.
-  cv::Mat mask = cv::Mat::zeros(320, 320, CV_8U);
-  const std::vector<cv::Point> half = {{0, 10}, {30, 0}, {70, 10}, {100, 80}, {125, 250}, {100, 258}, {82, 110}, {82, 300}, {0, 300}};
-  std::vector<cv::Point> poly;
-  for (const auto& p : half) poly.emplace_back(160 + p.x, p.y + 10);
-  for (auto it = half.rbegin() + 1; it + 1 != half.rend(); ++it) poly.emplace_back(160 - it->x, it->y + 10);
-  cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
-  std::vector<gg::TemplateMatch> r;
-  for (auto _ : state) r = gg::rank_library_templates(mask);
-  state.SetLabel(r.front().name);
+  rank(state, mirrored_mask({{0, 10}, {30, 0}, {70, 10}, {100, 80}, {125, 250}, {100, 258}, {82, 110}, {82, 300}, {0, 300}}));
 }
 BENCHMARK(BM_RankTemplatesLongSleeves)->Unit(benchmark::kMillisecond)->Iterations(1);
 

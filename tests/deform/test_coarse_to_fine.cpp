@@ -29,15 +29,20 @@ std::vector<gg::TargetView> bank_of(const gg::TriMesh& m, const std::vector<gg::
   return bank;
 }
 
+// Six random cameras around the guide, the same every call.
+std::vector<gg::Camera> six_cameras(const gg::TriMesh& guide) {
+  gg::Rng cam_rng(3);
+  gg::RenderLossOptions bank_options;
+  bank_options.views = 6;
+  return gg::RenderLoss2D(guide.F, bank_options).sample_views(cam_rng);
+}
+
 TEST(CoarseToFine, RenderTermUsesTheCoarseBankUntilSwitched) {
   const gg::TriMesh guide = gg::make_icosphere(0.9, 3);
   const gg::TriMesh mesh = gg::make_icosphere(0.7, 2);
   gg::RenderLossOptions o;
   o.views = 2;
-  gg::Rng cam_rng(3);
-  gg::RenderLossOptions bank_options;
-  bank_options.views = 6;
-  const std::vector<gg::Camera> cams = gg::RenderLoss2D(guide.F, bank_options).sample_views(cam_rng);
+  const std::vector<gg::Camera> cams = six_cameras(guide);
   const auto fine = bank_of(guide, cams, 64), coarse = bank_of(guide, cams, 32);
 
   gg::MultiViewRenderTerm term(mesh.F, o, fine, coarse);
@@ -110,10 +115,7 @@ TEST(CoarseToFine, CoarseViewCountIsDrawnWhileCoarse) {
   const gg::TriMesh mesh = gg::make_icosphere(0.7, 2);
   gg::RenderLossOptions o;
   o.views = 3;
-  gg::Rng cam_rng(3);
-  gg::RenderLossOptions bank_options;
-  bank_options.views = 6;
-  const std::vector<gg::Camera> cams = gg::RenderLoss2D(guide.F, bank_options).sample_views(cam_rng);
+  const std::vector<gg::Camera> cams = six_cameras(guide);
   const auto fine = bank_of(guide, cams, 48), coarse = bank_of(guide, cams, 24);
   gg::MultiViewRenderTerm term(mesh.F, o, fine, coarse);
   term.set_coarse_views(1);
