@@ -148,4 +148,20 @@ TEST(SegmentHard, GreyGradientBackground) {
   EXPECT_GE(iou, 0.9);
 }
 
+TEST(SegmentHard, VignettedBackdrop) {
+  // A lens's vignette: a light backdrop brightest in the middle and about 60 grey levels darker in
+  // the corners, in the middle of the frame a darker-than-centre shirt whose colour the backdrop
+  // takes part way out. An affine background fitted to the border sees the bright middle as
+  // garment; the radial term of the model does not.
+  cv::Mat bg(kH, kW, CV_8UC3);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const double u = 2.0 * x / (kW - 1) - 1.0, v = 2.0 * y / (kH - 1) - 1.0;
+      bg.at<cv::Vec3b>(y, x) = cv::Vec3b::all(cv::saturate_cast<unsigned char>(240 - 30.0 * (u * u + v * v)));
+    }
+  const double iou = segment_iou(photo_noise(compose(bg, plain({150, 120, 110})), 2.0, 85));
+  RecordProperty("iou", std::to_string(iou));
+  EXPECT_GE(iou, 0.98);  // 0.966 with an affine model alone
+}
+
 }  // namespace

@@ -107,11 +107,13 @@ cv::Mat ellipse_kernel(int diameter) {
   return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(diameter, diameter));
 }
 
-// The background as a smooth colour field: affine in (x, y) per Lab channel, fitted to the border
-// ring by least squares with outliers (garment pixels on the border) rejected, so a studio
-// gradient is background everywhere, not just at the mean colour. Affine, not quadratic: the
-// interior is only seen through the border, and an affine field never leaves the range it takes
-// there, where a quadratic can bulge in the middle.
+// The background as a smooth colour field: affine in (x, y) plus a radial term r² (r from the
+// image centre) per Lab channel, fitted to the border ring by least squares with outliers
+// (garment pixels on the border) rejected, so a studio gradient and a lens's vignette (a backdrop
+// brighter in the middle than at the corners) are background everywhere, not just at the mean
+// colour. Not a general quadratic: the interior is only seen through the border, where a full
+// quadratic can bulge in the middle; the radial term's one coefficient is what the border's
+// corners differ from its edge midpoints, and the centre differs from those by as much.
 struct BackgroundModel {
   cv::Mat lab;           // CV_32FC3, the model's colour at every pixel
   float spread = 0.0f;   // robust spread (1.4826 MAD) of the border's distances to the model
@@ -128,11 +130,11 @@ BackgroundModel fit_background(const cv::Mat& lab, int ring) {
       if (full_row || x < w || x >= lab.cols - w) pts.emplace_back(x, y);
     }
   }
-  constexpr int kTerms = 3;
+  constexpr int kTerms = 4;
   const double sx = 2.0 / std::max(1, lab.cols - 1), sy = 2.0 / std::max(1, lab.rows - 1);
   auto features = [&](double x, double y, double* f) {
     const double u = x * sx - 1.0, v = y * sy - 1.0;
-    f[0] = 1.0; f[1] = u; f[2] = v;
+    f[0] = 1.0; f[1] = u; f[2] = v; f[3] = u * u + v * v;
   };
   std::vector<char> use(pts.size(), 1);
   cv::Mat coef(kTerms, 3, CV_64F, cv::Scalar(0));
