@@ -22,6 +22,7 @@
 #include "gg/guide/mask_command.h"
 #include "gg/guide/segment.h"
 #include "gg/io/gltf.h"
+#include "gg/core/parallel.h"
 #include "gg/io/image_io.h"
 #include "gg/io/mesh_io.h"
 #include "gg/io/obj.h"
@@ -461,13 +462,18 @@ void write_generate_outputs(const fs::path& dir, const GenerateOptions& o, const
                          {"welded_vertices", g.garment.welded_vertices},
                          {"openings", report["garment"]["openings"]}}}};
   if (g.texture) files.texture = g.texture->texture;
-  std::vector<std::string> written = write_garment_files(dir, "garment", g.garment, files);
-  if (g.texture) {
-    const std::vector<cv::Mat> views = render_textured_turntable(garment, g.texture->texture, 4, 384);
-    write_png(make_contact_sheet(views, {"front", "90 deg", "back", "270 deg"}, 4),
-              dir / "renders" / "textured.png");
-  }
-  write_before_after_renders(dir / "renders", g.templ.mesh, guide, garment.V);
+  // The garment's files and the pictures of it are independent (different files, read-only
+  // inputs): written concurrently.
+  std::vector<std::string> written;
+  parallel_invoke([&] { written = write_garment_files(dir, "garment", g.garment, files); },
+                  [&] {
+                    if (g.texture) {
+                      const std::vector<cv::Mat> views = render_textured_turntable(garment, g.texture->texture, 4, 384);
+                      write_png(make_contact_sheet(views, {"front", "90 deg", "back", "270 deg"}, 4),
+                                dir / "renders" / "textured.png");
+                    }
+                    write_before_after_renders(dir / "renders", g.templ.mesh, guide, garment.V);
+                  });
   write_text_file(dir / "loss.svg", loss_plot_svg(g.deformation.result.history));
 
   // input.png at the original resolution up to 2048 px on the longest side (else scaled, stated),
