@@ -90,7 +90,7 @@ double kind_complexity(const std::string& name) {
 // A sleeved garment's front mask with both sleeves swung down by `deg` about the top of the body's
 // sides, as a shirt is laid (or worn) with its arms hanging: the library's kimono sleeves stop at
 // 44 degrees below horizontal, a photographed sleeve often hangs at 60-80. The body's half-width is
-// taken at 75% of the height (a top's sides are straight there); everything outside it is sleeve.
+// taken at 90% of the height (a top's sides are straight there); everything outside it is sleeve.
 cv::Mat lower_sleeves(const cv::Mat& front, double deg) {
   const int pad = front.rows / 2;
   cv::Mat m;
@@ -134,19 +134,16 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
     const auto prior = [&](const templates::ParameterValues& values) {
       double c = 0;
       for (const char* name : kFitted) {
-        const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(),
-                                     [&](const templates::GarmentParameter& p) { return p.name == name; });
-        if (it == kind.parameters.end()) continue;
+        const templates::GarmentParameter* it = templates::find_parameter(kind, name);
+        if (!it) continue;
         const double x = values.at(name);
         c += kPrior * std::abs(x - it->value) / (it->max - it->min);
         if (x <= it->min || x >= it->max) c += kAtLimit;
       }
       return c;
     };
-    const bool strapped = std::any_of(kind.parameters.begin(), kind.parameters.end(),
-                                      [](const templates::GarmentParameter& p) { return p.name == "strap"; });
-    const bool sleeved = std::any_of(kind.parameters.begin(), kind.parameters.end(),
-                                     [](const templates::GarmentParameter& p) { return p.name == "sleeve_length"; });
+    const bool strapped = templates::find_parameter(kind, "strap") != nullptr;
+    const bool sleeved = templates::find_parameter(kind, "sleeve_length") != nullptr;
     const double kind_cost = kind_complexity(kind.name);
     // Typicality: a garment fitted shorter for its width than its kind at its defaults (a dress
     // at its shortest and widest has a top's shape) pays kTypical per unit of log length / chest
@@ -169,9 +166,8 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
     double best = distance(v);
     for (int pass = 0; pass < 2; ++pass)
       for (const char* name : kFitted) {
-        const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(),
-                                     [&](const templates::GarmentParameter& p) { return p.name == name; });
-        if (it == kind.parameters.end()) continue;
+        const templates::GarmentParameter* it = templates::find_parameter(kind, name);
+        if (!it) continue;
         for (int k = 0; k <= 6; ++k) {
           templates::ParameterValues trial = v;
           trial[name] = it->min + (it->max - it->min) * k / 6.0;

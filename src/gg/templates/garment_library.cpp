@@ -188,20 +188,18 @@ Pattern make_slip_dress(const ParameterValues& v) {
   return make_top("sleeveless-dress", top_from(v, t));
 }
 
-double clamp_shape(double v, double lo, double hi) { return std::clamp(v, lo, hi); }
-
 // A top's body: the torso sized to its chest (less the ease) and shoulders, anchored below the
 // neck points, its arms along the sleeves (the sleeve's centre line from inside the armhole to
 // just short of the cuff, 80% of the sleeve tube's radius, at most an adult's arm).
 BodyProxy top_proxy(const Top& t) {
   BodyProxy b;
-  const double chest = clamp_shape(t.chest / 100 - 0.06, 0.70, 1.40);
+  const double chest = std::clamp(t.chest / 100 - 0.06, 0.70, 1.40);
   b.shape.chest_girth = chest;
-  b.shape.waist_girth = clamp_shape(chest * 0.80 / 0.96, 0.55, 1.40);
+  b.shape.waist_girth = std::clamp(chest * 0.80 / 0.96, 0.55, 1.40);
   double hip = chest * 0.98 / 0.96;
   if (t.hem > 0) hip = std::min(hip, t.hem / 100 - 0.06);
-  b.shape.hip_girth = clamp_shape(hip, 0.75, 1.45);
-  b.shape.shoulder_width = clamp_shape(t.sleeves ? t.shoulder / 100 - 0.07 : 0.38 * chest / 0.96, 0.28, 0.52);
+  b.shape.hip_girth = std::clamp(hip, 0.75, 1.45);
+  b.shape.shoulder_width = std::clamp(t.sleeves ? t.shoulder / 100 - 0.07 : 0.38 * chest / 0.96, 0.28, 0.52);
   const double H = t.length;
   b.anchor = BodyProxy::Anchor::kNeck;
   b.anchor_y = H - 7.5;
@@ -285,7 +283,7 @@ Pattern make_skirt(const std::string& name, const ParameterValues& v, bool aline
 // section continued down.
 BodyProxy skirt_proxy(const ParameterValues& v, bool aline) {
   BodyProxy b;
-  const double H = v.at("length"), waist = clamp_shape(v.at("waist") / 100 - 0.04, 0.55, 1.40);
+  const double H = v.at("length"), waist = std::clamp(v.at("waist") / 100 - 0.04, 0.55, 1.40);
   double hip = 0;
   if (aline) {
     const double xw = v.at("waist") / 4 + 1.5, xh = v.at("hem") / 4, t = std::min(1.0, 18.0 / H);
@@ -294,7 +292,7 @@ BodyProxy skirt_proxy(const ParameterValues& v, bool aline) {
     hip = v.at("hip") / 100 - 0.06;
   }
   b.shape.waist_girth = waist;
-  b.shape.hip_girth = clamp_shape(std::max(hip, waist), 0.75, 1.45);
+  b.shape.hip_girth = std::clamp(std::max(hip, waist), 0.75, 1.45);
   b.anchor = BodyProxy::Anchor::kWaist;
   b.anchor_y = H - 2;
   b.top_y = H + 2;
@@ -332,10 +330,10 @@ BodyProxy legwear_proxy(const ParameterValues& v) {
   BodyProxy b;
   const double H = v.at("length"), cy = H - v.at("rise"), g = 4, g2 = 2.5;
   const double xhip = v.at("hip") / 4 + 2, xh = g + v.at("leg_opening") / 2, hd = std::min(18.0, 0.45 * H);
-  const double waist = clamp_shape(v.at("waist") / 100 - 0.04, 0.55, 1.40);
+  const double waist = std::clamp(v.at("waist") / 100 - 0.04, 0.55, 1.40);
   b.shape.waist_girth = waist;
   // Hips wider than the waist (up to the trousers' own hip less 2 cm), so the trousers rest on them.
-  b.shape.hip_girth = clamp_shape(std::min(std::max(waist + 0.1, v.at("hip") / 100 - 0.06), v.at("hip") / 100 + 0.06), 0.75, 1.45);
+  b.shape.hip_girth = std::clamp(std::min(std::max(waist + 0.1, v.at("hip") / 100 - 0.06), v.at("hip") / 100 + 0.06), 0.75, 1.45);
   b.anchor = BodyProxy::Anchor::kWaist;
   b.anchor_y = H - 2;
   b.cut_below = true;
@@ -490,12 +488,18 @@ const GarmentKind* find_garment(const std::string& name) {
   return nullptr;
 }
 
+const GarmentParameter* find_parameter(const GarmentKind& kind, const std::string& name) {
+  for (const GarmentParameter& p : kind.parameters)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
 ParameterValues resolve_parameters(const GarmentKind& kind, const ParameterValues& values) {
   ParameterValues out;
   for (const GarmentParameter& p : kind.parameters) out[p.name] = p.value;
   for (const auto& [k, v] : values) {
-    const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(), [&](const GarmentParameter& p) { return p.name == k; });
-    if (it == kind.parameters.end()) {
+    const GarmentParameter* it = find_parameter(kind, k);
+    if (!it) {
       std::string list;
       for (const GarmentParameter& p : kind.parameters) list += (list.empty() ? "" : ", ") + p.name;
       throw UsageError(fmt::format("--param {}: {} has no parameter '{}' (parameters: {})", k, kind.name, k, list));

@@ -38,6 +38,9 @@ const std::vector<GarmentKind>& garment_library();
 // The garment called `name`, or nullptr.
 const GarmentKind* find_garment(const std::string& name);
 
+// The parameter of `kind` called `name`, or nullptr.
+const GarmentParameter* find_parameter(const GarmentKind& kind, const std::string& name);
+
 // Defaults overridden by `values`. Throws UsageError naming the parameter for unknown names and
 // values outside the documented range.
 ParameterValues resolve_parameters(const GarmentKind& kind, const ParameterValues& values);
