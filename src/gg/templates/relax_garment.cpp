@@ -9,6 +9,7 @@
 
 #include "gg/core/errors.h"
 #include "gg/geometry/self_intersections.h"
+#include "gg/mesh/connectivity.h"
 #include "gg/sim/cloth.h"
 #include "gg/sim/drape.h"
 
@@ -61,7 +62,8 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
   // The body's friction (ClothParams' default) holds the cloth where the growing proxy pushes it:
   // without it a waistband creeps along the tapering hips and trousers slip off.
   sim::ClothSolver solver(m.V, m.F, p);
-  solver.set_rest_lengths(pattern_rest_lengths(m, solver.edges(), uv_scale));
+  const Eigen::VectorXd rest_lengths = pattern_rest_lengths(m, solver.edges(), uv_scale);
+  solver.set_rest_lengths(rest_lengths);
   double inset0 = 0;
   if (o.body) {
     // The grid covers the garment and a body's depth (the garment only grows to it).
@@ -78,10 +80,10 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
   // no more folded edges (adjacent faces at more than 90 degrees) than the input. Folds on a
   // panel only a few triangles wide (a band collar, whose ends the relaxation creases as a sewn
   // collar's are) are not counted.
+  const bool grouped = m.face_group.size() == m.num_faces() && !m.group_names.empty();
   std::vector<char> narrow(std::max<std::size_t>(1, m.group_names.size()), 0);
-  if (m.face_group.size() == m.num_faces() && !m.group_names.empty()) {
-    const Eigen::VectorXd l = pattern_rest_lengths(m, solver.edges(), uv_scale);
-    std::vector<double> sorted(l.data(), l.data() + l.size());
+  if (grouped) {
+    std::vector<double> sorted(rest_lengths.data(), rest_lengths.data() + rest_lengths.size());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double median = sorted[sorted.size() / 2];
     // A panel's width in the pattern (UV) layout: twice its area over its outline's length (a
@@ -89,32 +91,28 @@ MatX3d relax_garment(const TriMesh& m, double uv_scale, const RelaxOptions& o) {
     // a deep neckline wide, count its end creases as folds and reject every relaxed state.
     const std::size_t ng = m.group_names.size();
     std::vector<double> area(ng, 0), outline(ng, 0);
-    std::map<std::pair<int, int>, int> uv_edges;  // UV edge -> the faces on it (one: the outline)
-    std::vector<int> group_of_uv(m.UV.rows(), 0);
     for (int f = 0; f < m.num_faces(); ++f) {
       const Eigen::Vector2d a = m.UV.row(m.FUV(f, 0)), b = m.UV.row(m.FUV(f, 1)), c = m.UV.row(m.FUV(f, 2));
       area[m.face_group(f)] += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-      for (int k = 0; k < 3; ++k) {
-        const int u = m.FUV(f, k), w = m.FUV(f, (k + 1) % 3);
-        ++uv_edges[{std::min(u, w), std::max(u, w)}];
-        group_of_uv[u] = m.face_group(f);
-      }
     }
-    for (const auto& [e, n] : uv_edges)
-      if (n == 1) outline[group_of_uv[e.first]] += (m.UV.row(e.first) - m.UV.row(e.second)).norm();
+    const Connectivity uv = build_connectivity(m.FUV, int(m.UV.rows()));
+    for (int e = 0; e < uv.num_edges(); ++e)  // one face on a UV edge: the panel's outline
+      if (uv.num_edge_faces(e) == 1)
+        outline[m.face_group(uv.edge_faces[uv.edge_face_start[e]])] += (m.UV.row(uv.E(e, 0)) - m.UV.row(uv.E(e, 1))).norm();
     for (std::size_t g = 0; g < ng; ++g)
       narrow[g] = outline[g] > 0 && 2 * area[g] / outline[g] / uv_scale / 100.0 < 4 * median;
   }
-  std::vector<std::pair<int, int>> hinges;  // face pairs of the interior edges, not on narrow panels
+  // Face pairs of the interior edges (the first face on an edge with each other one), not on
+  // narrow panels.
+  std::vector<std::pair<int, int>> hinges;
   {
-    std::map<std::pair<int, int>, int> first;
-    for (int f = 0; f < m.num_faces(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
-        const auto [it, fresh] = first.insert({{std::min(a, b), std::max(a, b)}, f});
-        const auto on_narrow = [&](int face) { return m.face_group.size() == m.num_faces() && narrow[m.face_group(face)]; };
-        if (!fresh && !on_narrow(it->second) && !on_narrow(f)) hinges.emplace_back(it->second, f);
-      }
+    const auto on_narrow = [&](int face) { return grouped && narrow[m.face_group(face)]; };
+    const Connectivity c = build_connectivity(m.F, int(m.V.rows()));
+    for (int e = 0; e < c.num_edges(); ++e) {
+      const int first = c.edge_faces[c.edge_face_start[e]];
+      for (int k = c.edge_face_start[e] + 1; k < c.edge_face_start[e + 1]; ++k)
+        if (!on_narrow(first) && !on_narrow(c.edge_faces[k])) hinges.emplace_back(first, c.edge_faces[k]);
+    }
   }
   const auto folds = [&](const MatX3d& X) {
     const auto normal = [&](int f) {
