@@ -26,21 +26,24 @@ StatSummary summarize(const Eigen::Ref<const Eigen::VectorXd>& x) {
   return s;
 }
 
+double triangle_min_angle(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
+                          Eigen::Index f) {
+  double best = std::numbers::pi;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::RowVector3d a = V.row(F(f, (k + 1) % 3)) - V.row(F(f, k));
+    const Eigen::RowVector3d b = V.row(F(f, (k + 2) % 3)) - V.row(F(f, k));
+    const double s = a.cross(b).norm(), c = a.dot(b);
+    // atan2 stays accurate for small and for obtuse angles.
+    const double ang = (s == 0 && c == 0) ? 0.0 : std::atan2(s, c);
+    best = std::min(best, ang);
+  }
+  return best * 180.0 / std::numbers::pi;
+}
+
 Eigen::VectorXd triangle_min_angles(const Eigen::Ref<const MatX3d>& V,
                                     const Eigen::Ref<const MatX3i>& F) {
   Eigen::VectorXd out(F.rows());
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    double best = std::numbers::pi;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::RowVector3d a = V.row(F(f, (k + 1) % 3)) - V.row(F(f, k));
-      const Eigen::RowVector3d b = V.row(F(f, (k + 2) % 3)) - V.row(F(f, k));
-      const double s = a.cross(b).norm(), c = a.dot(b);
-      // atan2 stays accurate for small and for obtuse angles.
-      const double ang = (s == 0 && c == 0) ? 0.0 : std::atan2(s, c);
-      best = std::min(best, ang);
-    }
-    out(f) = best * 180.0 / std::numbers::pi;
-  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) out(f) = triangle_min_angle(V, F, f);
   return out;
 }
 

@@ -15,6 +15,10 @@ struct StatSummary {
 };
 StatSummary summarize(const Eigen::Ref<const Eigen::VectorXd>& x);
 
+// The smallest interior angle of triangle f in degrees (0 for a degenerate triangle).
+double triangle_min_angle(const Eigen::Ref<const MatX3d>& V, const Eigen::Ref<const MatX3i>& F,
+                          Eigen::Index f);
+
 // #F smallest interior angle of each triangle in degrees (0 for degenerate triangles).
 Eigen::VectorXd triangle_min_angles(const Eigen::Ref<const MatX3d>& V,
                                     const Eigen::Ref<const MatX3i>& F);

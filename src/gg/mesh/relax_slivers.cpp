@@ -14,17 +14,6 @@
 namespace gg {
 namespace {
 
-double face_min_angle(const MatX3d& V, const Eigen::Ref<const MatX3i>& F, int f) {
-  double best = std::numbers::pi;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::RowVector3d a = V.row(F(f, (k + 1) % 3)) - V.row(F(f, k));
-    const Eigen::RowVector3d b = V.row(F(f, (k + 2) % 3)) - V.row(F(f, k));
-    const double s = a.cross(b).norm(), c = a.dot(b);
-    best = std::min(best, (s == 0 && c == 0) ? 0.0 : std::atan2(s, c));
-  }
-  return best * 180.0 / std::numbers::pi;
-}
-
 Eigen::RowVector3d face_normal(const MatX3d& V, const Eigen::Ref<const MatX3i>& F, int f) {
   return (V.row(F(f, 1)) - V.row(F(f, 0))).cross(V.row(F(f, 2)) - V.row(F(f, 0)));
 }
@@ -129,7 +118,7 @@ SliverRelaxResult relax_slivers(MatX3d& V, const Eigen::Ref<const MatX3i>& F, co
           for (std::size_t i = 0; i < around.size() && !refused; ++i) {
             const Eigen::RowVector3d n = face_normal(V, F, around[i]);
             const double len = n.norm();
-            const double a = face_min_angle(V, F, around[i]);
+            const double a = triangle_min_angle(V, F, around[i]);
             // No turned triangle, and none that was well shaped made worse than keep_above_deg.
             refused = !(len > 0.0) || n.dot(normals[i]) < cos_turn * len ||
                       a < std::min(angle(around[i]), keep);
@@ -142,7 +131,7 @@ SliverRelaxResult relax_slivers(MatX3d& V, const Eigen::Ref<const MatX3i>& F, co
         }
       V.row(v) = best_pos;
       if (best <= before) continue;
-      for (int f : around) angle(f) = face_min_angle(V, F, f);
+      for (int f : around) angle(f) = triangle_min_angle(V, F, f);
       moved[std::size_t(v)] = 1;
       any = true;
     }
