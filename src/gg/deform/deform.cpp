@@ -1,7 +1,5 @@
 #include "gg/deform/deform.h"
 
-#include "gg/mesh/quality.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,6 +26,7 @@
 #include "gg/deform/losses/triangle_loss.h"
 #include "gg/geometry/sample_surface.h"
 #include "gg/mesh/boundary_loops.h"
+#include "gg/mesh/quality.h"
 #include "gg/mesh/topology.h"
 #include "gg/mesh/clean.h"
 #include "gg/render/image_camera.h"

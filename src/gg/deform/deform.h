@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "gg/deform/deform_config.h"
-#include "gg/mesh/relax_slivers.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/objective.h"
+#include "gg/mesh/relax_slivers.h"
 #include "gg/mesh/tri_mesh.h"
 #include "gg/render/camera.h"
 #include "gg/render/image_camera.h"

@@ -72,8 +72,8 @@ struct DeformConfig {
   int coarse_samples = 0;
 
   // After the last iteration, vertices of triangles whose smallest angle is below this many degrees
-  // move toward their neighbours' centroid where that raises the angle (gg/mesh/relax_slivers.h;
-  // openings and boundaries stay); 0 = off.
+  // take small tangential moves (boundary vertices: along their boundary) where that raises the
+  // angle around them (gg/mesh/relax_slivers.h); 0 = off.
   double polish_min_angle = 30.0;
 
   // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by

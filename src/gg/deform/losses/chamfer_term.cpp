@@ -39,7 +39,8 @@ void ChamferTerm::draw_guide(const LossState& state) {
   }
   const SurfaceSamples gs = sample_surface(G_, GF_, full, *state.rng);
   chamfer_.set_guide_points(gs.points);
-  if (small < full) coarse_chamfer_.set_guide_points(gs.points.topRows(small));
+  coarse_subset_ = small < full;
+  if (coarse_subset_) coarse_chamfer_.set_guide_points(gs.points.topRows(small));
 }
 
 double ChamferTerm::value_and_gradient(const LossState& state, MatX3d* grad, LossLog& log) {
@@ -53,9 +54,7 @@ double ChamferTerm::value_and_gradient(const LossState& state, MatX3d* grad, Los
     redraw_mesh_ = false;
   }
   ++evaluations_;
-  const bool subset = coarse_ && every == 0 && options_.coarse_guide_samples > 0 &&
-                      options_.coarse_guide_samples < options_.guide_samples;
-  const ChamferLoss& loss = subset ? coarse_chamfer_ : chamfer_;
+  const ChamferLoss& loss = coarse_ && coarse_subset_ ? coarse_chamfer_ : chamfer_;
   const ChamferValue cv = loss.evaluate(state.V, F_, mesh_samples_, {w_cd, w_cdrev}, grad, &hints_);
   log["cd"] = cv.forward;
   log["cdrev"] = cv.reverse;

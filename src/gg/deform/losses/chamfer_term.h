@@ -51,6 +51,7 @@ class ChamferTerm : public LossTerm {
   ChamferTermOptions options_;
   ChamferLoss chamfer_, coarse_chamfer_;  // the second: the coarse subset of a guide drawn once
   bool coarse_ = false, redraw_mesh_ = false;
+  bool coarse_subset_ = false;  // coarse_chamfer_ holds a subset of a guide drawn once
   long evaluations_ = 0;
   SurfaceSamples mesh_samples_;
   ChamferHints hints_;
