@@ -142,19 +142,22 @@ TEST(Fit, RecoversKnownScalePlacementPoseAndShape) {
   EXPECT_LT(r.stages.back().after.penetrating_fraction, 0.02);
 }
 
-// The coarse body with its spine free as well.
-class CoarseBodyWithSpine : public CoarseBody {
+// The coarse body with more of its joints free (e.g. the spine, the neck).
+class CoarseBodyFreeing : public CoarseBody {
  public:
+  explicit CoarseBodyFreeing(std::vector<std::string> joints) : extra_(std::move(joints)) {}
   std::vector<int> fit_joints() const override {
     std::vector<int> j = CoarseBody::fit_joints();
-    j.push_back(skeleton().find("spine"));
-    j.push_back(skeleton().find("chest"));
+    for (const std::string& name : extra_) j.push_back(skeleton().find(name));
     return j;
   }
+
+ private:
+  std::vector<std::string> extra_;
 };
 
 TEST(Fit, JointLimitsKeepTheSpineFromTwisting) {
-  static const CoarseBodyWithSpine body;
+  static const CoarseBodyFreeing body({"spine", "chest"});
   const Skeleton& sk = body.skeleton();
   // A top made on a body whose chest is twisted 45 degrees about the vertical and bent 25 degrees
   // sideways: a fit that follows it turns the spine past anything a person standing in a garment
@@ -285,21 +288,11 @@ TEST(Fit, ArmsGoIntoTheSleevesAtTheirAngle) {
   EXPECT_GT(err, 8 * kDeg);
 }
 
-// The coarse body with its neck free as well.
-class CoarseBodyWithNeck : public CoarseBody {
- public:
-  std::vector<int> fit_joints() const override {
-    std::vector<int> j = CoarseBody::fit_joints();
-    j.push_back(skeleton().find("neck"));
-    return j;
-  }
-};
-
 TEST(Fit, NeckStaysNearUpright) {
   // A garment barely touches the neck, and a narrow neck opening pulled the head of a generated
   // T-shirt's body 25 degrees forward and 20 sideways. A hood-like top made on a body whose neck
   // leans 30 degrees forward and 25 sideways: the fit keeps the neck within its limits.
-  static const CoarseBodyWithNeck body;
+  static const CoarseBodyFreeing body({"neck"});
   const Skeleton& sk = body.skeleton();
   std::vector<Eigen::Vector3d> pose(static_cast<size_t>(sk.num_joints()), Eigen::Vector3d::Zero());
   const int neck = sk.find("neck");
