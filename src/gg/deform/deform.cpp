@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
+
 
 #include <fmt/core.h>
 
@@ -12,8 +14,10 @@
 #include "gg/core/parallel.h"
 #include "gg/core/rng.h"
 #include "gg/deform/adam.h"
+#include "gg/deform/coarse_start.h"
 #include "gg/deform/convergence.h"
 #include "gg/geometry/align.h"
+#include "gg/geometry/coarsen.h"
 #include "gg/deform/jacobian_deformer.h"
 #include "gg/deform/losses/chamfer_loss.h"
 #include "gg/deform/losses/chamfer_term.h"
@@ -190,9 +194,11 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
   return objective;
 }
 
-DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
+namespace {
+
+DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
                              const ImageFit& image, const IterationCallback& on_iteration,
-                             const TermFactory& extra_terms) {
+                             const TermFactory& extra_terms, const char* label) {
   validate(templ, "template");
   validate(guide, "guide");
   Timer timer;
@@ -255,8 +261,54 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
       for (int x = 0; x < image.mask.cols; ++x)
         sil.mask.data[std::size_t(y) * image.mask.cols + x] = image.mask.at<unsigned char>(y, x) > 127 ? 1.0 : 0.0;
   }
+  // Coarse mesh first: a coarser copy of the template is deformed the whole way; this run starts
+  // from its shape (coarse_start.h) at full Chamfer weight and full-size views and samples, with a
+  // growing step, and ends when it converges there or after fine_iterations.
+  const bool stop_on_convergence = cfg.stop_window > 0;
+  const Eigen::Index nF = deformer.num_faces();
+  Eigen::MatrixXd P(3 * nF + 1, 3);  // stacked Jacobians and the translation row
+  P.topRows(3 * nF) = deformer.identity_jacobians();
+  P.row(3 * nF).setZero();
+  bool from_coarse = false;
+  if (cfg.coarse_mesh_faces > 0 && stop_on_convergence && nF > 2 * Eigen::Index(cfg.coarse_mesh_faces)) {
+    const auto t0 = Clock::now();
+    const std::optional<TriMesh> coarse = coarsen(V0, F, cfg.coarse_mesh_faces);
+    timer.seconds["coarsen"] = seconds_since(t0);
+    if (!coarse) {
+      result.coarse_mesh.skipped = "the template is not a manifold surface that can be remeshed";
+    } else {
+      TriMesh coarse_templ;
+      coarse_templ.V = tframe.from_frame(coarse->V);
+      coarse_templ.F = coarse->F;
+      DeformConfig coarse_cfg = cfg;
+      coarse_cfg.coarse_mesh_faces = 0;
+      coarse_cfg.polish_min_angle = 0.0;
+      const DeformResult cr = run_deformation(coarse_templ, guide, coarse_cfg, image, {}, extra_terms, "deform (coarse)");
+      result.coarse_mesh.faces = int(coarse->F.rows());
+      result.coarse_mesh.iterations_run = cr.iterations_run;
+      result.coarse_mesh.stop_reason = cr.stop_reason;
+      if (!cr.history.empty()) result.coarse_mesh.final_terms = cr.history.back().terms;
+      if (cr.failed_numerically) {
+        result.coarse_mesh.skipped = "its deformation failed numerically (" + cr.stop_reason + ")";
+      } else {
+        const MatX3d X = carry_through_coarse(V0, F, coarse->V, coarse->F, gframe.to_frame(cr.V));
+        P.topRows(3 * nF) = face_jacobians(V0, X, F);
+        // The translation that puts the solved shape, on average, where the coarse mesh carried
+        // the template's vertices.
+        P.row(3 * nF) = (X - deformer.solve(P.topRows(3 * nF), Eigen::RowVector3d::Zero())).colwise().mean();
+        from_coarse = true;
+        result.convergence.push_back({0, fmt::format("started from the shape of a {}-face copy after its {} iterations",
+                                                     result.coarse_mesh.faces, cr.iterations_run)});
+      }
+    }
+    result.coarse_mesh.seconds = seconds_since(t0);
+    if (!result.coarse_mesh.skipped.empty()) warn("deform: no coarse mesh first: {}", result.coarse_mesh.skipped);
+  }
+  // From a coarse shape there is no coarse phase: full-size views and samples from the start.
+  DeformConfig objective_cfg = cfg;
+  if (from_coarse) objective_cfg.coarse_view_size = objective_cfg.coarse_samples = objective_cfg.coarse_views = 0;
   DeformObjective objective =
-      make_deform_objective(deformer, G, guide.F, cfg, loops, use_sil ? &sil : nullptr);
+      make_deform_objective(deformer, G, guide.F, objective_cfg, loops, use_sil ? &sil : nullptr);
   if (extra_terms) {
     const auto t0 = Clock::now();
     for (auto& term : extra_terms(TermContext{V0, F, G, guide.F, cfg})) objective.add(std::move(term));
@@ -275,7 +327,7 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
 
   // Convergence stop: phase 0 at full Chamfer weight, phase 1 the decay, phase 2 at the final
   // weight. The decay starts at cd_decay_start or when phase 0 converges, whichever is first.
-  const bool stop_on_convergence = cfg.stop_window > 0;
+  // From a coarse shape the run ends where phase 0 would.
   ConvergenceMonitor monitor({.window = cfg.stop_window,
                               .rel_change = cfg.stop_rel_change,
                               .iou_change = cfg.stop_iou_change,
@@ -300,17 +352,19 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   }
 
   // --- optimisation ------------------------------------------------------------------------
-  const Eigen::Index nF = deformer.num_faces();
-  Eigen::MatrixXd P(3 * nF + 1, 3);  // stacked Jacobians and the translation row
-  P.topRows(3 * nF) = deformer.identity_jacobians();
-  P.row(3 * nF).setZero();
+  const int iteration_bound = from_coarse ? std::min(cfg.iterations, cfg.fine_iterations) : cfg.iterations;
   Eigen::MatrixXd best_P = P;
   double best_total = std::numeric_limits<double>::infinity();
   Adam adam(P.rows(), P.cols(), {.lr = cfg.learning_rate});
+  double base_lr = cfg.learning_rate;
+  // Adam's first steps have about the full step size in every coordinate: from a coarse shape
+  // that would undo much of the fit, so the step grows linearly over this many iterations.
+  constexpr int kWarmupFromCoarse = 30;
+  const int warmup = from_coarse ? kWarmupFromCoarse : 0;
 
-  Progress progress("deform", cfg.iterations);
+  Progress progress(label, iteration_bound);
   MatX3d V = V0;
-  result.stop_reason = fmt::format("completed {} iterations", cfg.iterations);
+  result.stop_reason = fmt::format("completed {} iterations", iteration_bound);
   // On non-finite positions, losses or gradients: back to the best iterate with a smaller step.
   // Returns false when the rollbacks are used up (the run stops).
   auto roll_back = [&](int it) {
@@ -324,14 +378,16 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
     ++result.rollbacks;
     P = best_P;
     adam.reset();
-    adam.set_lr(adam.lr() * cfg.rollback_lr_factor);
+    base_lr *= cfg.rollback_lr_factor;
+    adam.set_lr(base_lr);
     warn("deform: non-finite values at iteration {}; back to the best iterate, step {:.3g}", it,
-         adam.lr());
+         base_lr);
     return true;
   };
-  for (int it = 0; it < cfg.iterations; ++it) {
+  for (int it = 0; it < iteration_bound; ++it) {
     IterationLog log;
     log.iteration = it;
+    if (warmup > 0) adam.set_lr(base_lr * std::min(1.0, double(it + 1) / double(warmup)));
     log.learning_rate = adam.lr();
     V = timer.time("solve", [&] { return deformer.solve(P.topRows(3 * nF), P.row(3 * nF)); });
     // In the shared frame the garment spans about 2 units; far beyond that the run has diverged
@@ -366,7 +422,14 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
       const bool decaying = *decay_start >= 0;
       const bool decayed = decaying && it + 1 >= *decay_start + cfg.cd_decay_length;
       if (!decaying) {
-        if (monitor.add(total, iou) || it + 1 >= cfg.cd_decay_start) {
+        if (from_coarse && monitor.add(total, iou)) {
+          result.convergence.push_back({it + 1, "converged at full Chamfer weight: " + monitor.describe()});
+          result.converged = true;
+          result.stop_reason = fmt::format("converged at iteration {} of at most {} ({})", it + 1,
+                                           iteration_bound, monitor.describe());
+          break;
+        }
+        if (!from_coarse && (monitor.add(total, iou) || it + 1 >= cfg.cd_decay_start)) {
           result.convergence.push_back(
               {it + 1, monitor.converged() ? "converged at full Chamfer weight: " + monitor.describe()
                                            : "reached cd_decay_start"});
@@ -380,15 +443,18 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
           result.convergence.push_back({it + 1, "converged at the final Chamfer weight: " + monitor.describe()});
           result.converged = true;
           result.stop_reason = fmt::format("converged at iteration {} of at most {} ({})", it + 1,
-                                           cfg.iterations, monitor.describe());
+                                           iteration_bound, monitor.describe());
           break;
         }
       }
     }
   }
-  if (stop_on_convergence && !result.converged && !result.failed_numerically &&
-      result.iterations_run == cfg.iterations) {
-    result.stop_reason = fmt::format("completed {} iterations (the upper bound) before converging", cfg.iterations);
+  if (from_coarse && !result.converged && !result.failed_numerically && result.iterations_run == iteration_bound) {
+    result.stop_reason = fmt::format("completed {} iterations from the {}-face copy's shape (fine_iterations)",
+                                     iteration_bound, result.coarse_mesh.faces);
+  } else if (stop_on_convergence && !result.converged && !result.failed_numerically &&
+      result.iterations_run == iteration_bound) {
+    result.stop_reason = fmt::format("completed {} iterations (the upper bound) before converging", iteration_bound);
   }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
@@ -416,6 +482,14 @@ DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const D
   t["total"] = seconds_since(t_start);
   result.timings = t;
   return result;
+}
+
+}  // namespace
+
+DeformResult deform_to_guide(const TriMesh& templ, const TriMesh& guide, const DeformConfig& cfg,
+                             const ImageFit& image, const IterationCallback& on_iteration,
+                             const TermFactory& extra_terms) {
+  return run_deformation(templ, guide, cfg, image, on_iteration, extra_terms, "deform");
 }
 
 void require_numerical_success(const DeformResult& r) {

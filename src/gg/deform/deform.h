@@ -61,6 +61,19 @@ struct DeformResult {
   // The clean-up of badly shaped triangles after the last iteration (DeformConfig::polish_min_angle;
   // moved_vertices 0 and both angles equal when it is off or found nothing to do).
   SliverRelaxResult polish;
+  // The coarse first stage (DeformConfig::coarse_mesh_faces): faces of the remeshed copy (0 when
+  // there was none), its iterations, stop reason and last iteration's terms, its seconds (remeshing
+  // included), and why it was not used when it was due ("" otherwise). iterations_run, history and
+  // stop_reason above are the template's own run.
+  struct CoarseStage {
+    int faces = 0;
+    int iterations_run = 0;
+    std::string stop_reason;
+    double seconds = 0.0;
+    std::map<std::string, double> final_terms;  // its last iteration's unweighted terms
+    std::string skipped;
+  };
+  CoarseStage coarse_mesh;
   nlohmann::json timings;    // seconds per phase and per loss term
 };
 

@@ -109,6 +109,8 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "coarse_view_size") read_field(j, "coarse_view_size", c.coarse_view_size, source);
     else if (key == "polish_min_angle") read_field(j, "polish_min_angle", c.polish_min_angle, source);
     else if (key == "coarse_views") read_field(j, "coarse_views", c.coarse_views, source);
+    else if (key == "coarse_mesh_faces") read_field(j, "coarse_mesh_faces", c.coarse_mesh_faces, source);
+    else if (key == "fine_iterations") read_field(j, "fine_iterations", c.fine_iterations, source);
     else if (key == "coarse_samples") read_field(j, "coarse_samples", c.coarse_samples, source);
     else if (key == "stop_window") read_field(j, "stop_window", c.stop_window, source);
     else if (key == "stop_rel_change") read_field(j, "stop_rel_change", c.stop_rel_change, source);
@@ -145,6 +147,9 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: conf_rest_every must be >= 0", source));
   if (!(c.polish_min_angle >= 0.0 && c.polish_min_angle < 60.0))
     throw InvalidInputError(fmt::format("{}: polish_min_angle must be in [0, 60) degrees", source));
+  if (c.coarse_mesh_faces != 0 && c.coarse_mesh_faces < 100)
+    throw InvalidInputError(fmt::format("{}: coarse_mesh_faces must be 0 (off) or at least 100", source));
+  if (c.fine_iterations < 1) throw InvalidInputError(fmt::format("{}: fine_iterations must be at least 1", source));
   if (c.coarse_views < 0 || (c.coarse_samples != 0 && c.coarse_samples < 16))
     throw InvalidInputError(fmt::format("{}: need coarse_views >= 0 and coarse_samples 0 or >= 16", source));
   if (c.guide_resample_every < -1 || c.mesh_resample_every < 1 ||
@@ -177,6 +182,8 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["mesh_resample_every"] = c.mesh_resample_every;
   j["coarse_view_size"] = c.coarse_view_size;
   j["coarse_views"] = c.coarse_views;
+  j["coarse_mesh_faces"] = c.coarse_mesh_faces;
+  j["fine_iterations"] = c.fine_iterations;
   j["polish_min_angle"] = c.polish_min_angle;
   j["coarse_samples"] = c.coarse_samples;
   j["stop_window"] = c.stop_window;

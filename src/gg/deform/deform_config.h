@@ -71,6 +71,14 @@ struct DeformConfig {
   int coarse_views = 0;
   int coarse_samples = 0;
 
+  // Coarse mesh first (only with the convergence stop on, stop_window > 0): a template with more
+  // than twice this many faces is first deformed as a remeshed copy of about this many faces
+  // (gg/geometry/coarsen.h), the whole way with this config; the template itself then starts from
+  // that shape (gg/deform/coarse_start.h) at full Chamfer weight and runs at most fine_iterations
+  // (or until it converges there). 0 = off: every template runs the whole schedule itself.
+  int coarse_mesh_faces = 6000;
+  int fine_iterations = 100;
+
   // After the last iteration, vertices of triangles whose smallest angle is below this many degrees
   // take small tangential moves (boundary vertices: along their boundary) where that raises the
   // angle around them (gg/mesh/relax_slivers.h); 0 = off.

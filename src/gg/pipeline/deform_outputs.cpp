@@ -21,6 +21,14 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   j["output"] = inspect_mesh(result);
   j["stop_reason"] = r.stop_reason;
   j["iterations_run"] = r.iterations_run;
+  if (r.coarse_mesh.faces > 0 || !r.coarse_mesh.skipped.empty()) {
+    j["coarse_mesh"] = {{"faces", r.coarse_mesh.faces},
+                        {"iterations_run", r.coarse_mesh.iterations_run},
+                        {"stop_reason", r.coarse_mesh.stop_reason},
+                        {"seconds", r.coarse_mesh.seconds},
+                        {"final_terms", r.coarse_mesh.final_terms},
+                        {"skipped", r.coarse_mesh.skipped}};
+  }
   if (config.stop_window > 0) {
     j["converged"] = r.converged;
     j["convergence_phases"] = nlohmann::json::array();

@@ -10,44 +10,13 @@
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
 #include "gg/geometry/bvh.h"
+#include "gg/geometry/closest_on_triangle.h"
 #include "gg/mesh/connectivity.h"
 
 namespace gg::sim {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
-// region: 0 face interior, 1..3 vertex a, b, c, 4..6 edge ab, bc, ca.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return region = 1, a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return region = 2, b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    region = 4;
-    return a + d1 / (d1 - d3) * ab;
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return region = 3, c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    region = 6;
-    return a + d2 / (d2 - d6) * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    region = 5;
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  region = 0;
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 // Angle-weighted pseudonormals (Baerentzen and Aanaes 2005) of faces, vertices and edges.
 struct Pseudonormals {
