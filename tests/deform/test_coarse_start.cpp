@@ -96,6 +96,9 @@ TEST(CoarseStart, DeformationStartsFromTheCoarseCopysFit) {
   EXPECT_NE(r.stop_reason.find("fine_iterations"), std::string::npos) << r.stop_reason;
   EXPECT_EQ(r.V.rows(), templ.V.rows());
   EXPECT_TRUE(r.V.allFinite());
+  // The step grows linearly to fine_learning_rate over the first 30 iterations.
+  EXPECT_DOUBLE_EQ(r.history.at(0).learning_rate, c.fine_learning_rate / 30.0);
+  EXPECT_DOUBLE_EQ(r.history.at(5).learning_rate, c.fine_learning_rate * 6.0 / 30.0);
 
   // The first iteration on the template already has the coarse copy's fit: its Chamfer term is
   // near the copy's last one and far below the undeformed template's.
@@ -124,13 +127,16 @@ TEST(CoarseStart, DeformationStartsFromTheCoarseCopysFit) {
 }
 
 TEST(CoarseStart, ConfigKeysAreReadAndChecked) {
-  const gg::DeformConfig c = gg::deform_config_from_json({{"coarse_mesh_faces", 3000}, {"fine_iterations", 40}}, "test");
+  const gg::DeformConfig c = gg::deform_config_from_json(
+      {{"coarse_mesh_faces", 3000}, {"fine_iterations", 40}, {"fine_learning_rate", 0.02}}, "test");
   EXPECT_EQ(c.coarse_mesh_faces, 3000);
   EXPECT_EQ(c.fine_iterations, 40);
+  EXPECT_EQ(c.fine_learning_rate, 0.02);
   EXPECT_EQ(gg::to_json(c).at("fine_iterations"), 40);
   EXPECT_EQ(gg::deform_config_from_json({{"coarse_mesh_faces", 0}}, "test").coarse_mesh_faces, 0);
   EXPECT_THROW(gg::deform_config_from_json({{"coarse_mesh_faces", 50}}, "test"), gg::InvalidInputError);
   EXPECT_THROW(gg::deform_config_from_json({{"fine_iterations", 0}}, "test"), gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"fine_learning_rate", 0.0}}, "test"), gg::InvalidInputError);
 }
 
 }  // namespace

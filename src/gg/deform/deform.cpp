@@ -263,7 +263,7 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   }
   // Coarse mesh first: a coarser copy of the template is deformed the whole way; this run starts
   // from its shape (coarse_start.h) at full Chamfer weight and full-size views and samples, with a
-  // growing step, and ends when it converges there or after fine_iterations.
+  // step growing to fine_learning_rate, and ends when it converges there or after fine_iterations.
   const bool stop_on_convergence = cfg.stop_window > 0;
   const Eigen::Index nF = deformer.num_faces();
   Eigen::MatrixXd P(3 * nF + 1, 3);  // stacked Jacobians and the translation row
@@ -355,8 +355,8 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   const int iteration_bound = from_coarse ? std::min(cfg.iterations, cfg.fine_iterations) : cfg.iterations;
   Eigen::MatrixXd best_P = P;
   double best_total = std::numeric_limits<double>::infinity();
-  Adam adam(P.rows(), P.cols(), {.lr = cfg.learning_rate});
-  double base_lr = cfg.learning_rate;
+  Adam adam(P.rows(), P.cols(), {.lr = from_coarse ? cfg.fine_learning_rate : cfg.learning_rate});
+  double base_lr = from_coarse ? cfg.fine_learning_rate : cfg.learning_rate;
   // Adam's first steps have about the full step size in every coordinate: from a coarse shape
   // that would undo much of the fit, so the step grows linearly over this many iterations.
   constexpr int kWarmupFromCoarse = 30;

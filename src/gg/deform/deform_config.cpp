@@ -111,6 +111,7 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "coarse_views") read_field(j, "coarse_views", c.coarse_views, source);
     else if (key == "coarse_mesh_faces") read_field(j, "coarse_mesh_faces", c.coarse_mesh_faces, source);
     else if (key == "fine_iterations") read_field(j, "fine_iterations", c.fine_iterations, source);
+    else if (key == "fine_learning_rate") read_field(j, "fine_learning_rate", c.fine_learning_rate, source);
     else if (key == "coarse_samples") read_field(j, "coarse_samples", c.coarse_samples, source);
     else if (key == "stop_window") read_field(j, "stop_window", c.stop_window, source);
     else if (key == "stop_rel_change") read_field(j, "stop_rel_change", c.stop_rel_change, source);
@@ -150,6 +151,8 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
   if (c.coarse_mesh_faces != 0 && c.coarse_mesh_faces < 100)
     throw InvalidInputError(fmt::format("{}: coarse_mesh_faces must be 0 (off) or at least 100", source));
   if (c.fine_iterations < 1) throw InvalidInputError(fmt::format("{}: fine_iterations must be at least 1", source));
+  if (!(c.fine_learning_rate > 0.0 && std::isfinite(c.fine_learning_rate)))
+    throw InvalidInputError(fmt::format("{}: fine_learning_rate must be positive", source));
   if (c.coarse_views < 0 || (c.coarse_samples != 0 && c.coarse_samples < 16))
     throw InvalidInputError(fmt::format("{}: need coarse_views >= 0 and coarse_samples 0 or >= 16", source));
   if (c.guide_resample_every < -1 || c.mesh_resample_every < 1 ||
@@ -184,6 +187,7 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["coarse_views"] = c.coarse_views;
   j["coarse_mesh_faces"] = c.coarse_mesh_faces;
   j["fine_iterations"] = c.fine_iterations;
+  j["fine_learning_rate"] = c.fine_learning_rate;
   j["polish_min_angle"] = c.polish_min_angle;
   j["coarse_samples"] = c.coarse_samples;
   j["stop_window"] = c.stop_window;

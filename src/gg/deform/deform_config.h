@@ -75,9 +75,11 @@ struct DeformConfig {
   // than twice this many faces is first deformed as a remeshed copy of about this many faces
   // (gg/geometry/coarsen.h), the whole way with this config; the template itself then starts from
   // that shape (gg/deform/coarse_start.h) at full Chamfer weight and runs at most fine_iterations
-  // (or until it converges there). 0 = off: every template runs the whole schedule itself.
+  // (or until it converges there), its Adam step growing linearly to fine_learning_rate over the
+  // first 30. 0 = off: every template runs the whole schedule itself.
   int coarse_mesh_faces = 6000;
   int fine_iterations = 100;
+  double fine_learning_rate = 0.015;
 
   // After the last iteration, vertices of triangles whose smallest angle is below this many degrees
   // take small tangential moves (boundary vertices: along their boundary) where that raises the
