@@ -85,8 +85,19 @@ TEST(CoarseStart, DeformationStartsFromTheCoarseCopysFit) {
   c.coarse_mesh_faces = 400;
   c.fine_iterations = 12;
   ASSERT_GT(templ.F.rows(), 2 * c.coarse_mesh_faces);
-  const gg::DeformResult r = gg::deform_to_guide(templ, guide, c);
+  std::vector<int> seen_iterations;
+  std::vector<Eigen::Index> seen_faces;
+  const gg::DeformResult r = gg::deform_to_guide(templ, guide, c, {}, [&](const gg::IterationLog& log, const MatX3d& V, const gg::MatX3i& F) {
+    seen_iterations.push_back(log.iteration);
+    seen_faces.push_back(F.rows());
+    EXPECT_EQ(V.rows(), F.maxCoeff() + 1);
+  });
   EXPECT_TRUE(r.coarse_mesh.skipped.empty()) << r.coarse_mesh.skipped;
+  // Progress: the copy's iterations with its faces, then the template's numbered on.
+  ASSERT_EQ(int(seen_iterations.size()), r.coarse_mesh.iterations_run + r.iterations_run);
+  for (std::size_t i = 0; i < seen_iterations.size(); ++i) EXPECT_EQ(seen_iterations[i], int(i));
+  EXPECT_EQ(seen_faces.front(), r.coarse_mesh.faces);
+  EXPECT_EQ(seen_faces.back(), templ.F.rows());
   EXPECT_GT(r.coarse_mesh.faces, 200);
   EXPECT_LT(r.coarse_mesh.faces, 800);
   EXPECT_GT(r.coarse_mesh.iterations_run, 30);

@@ -283,7 +283,10 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
       DeformConfig coarse_cfg = cfg;
       coarse_cfg.coarse_mesh_faces = 0;
       coarse_cfg.polish_min_angle = 0.0;
-      const DeformResult cr = run_deformation(coarse_templ, guide, coarse_cfg, image, {}, extra_terms, "deform (coarse)");
+      // Progress callers see the copy's iterations (with its own mesh), then the template's
+      // numbered on after them.
+      const DeformResult cr =
+          run_deformation(coarse_templ, guide, coarse_cfg, image, on_iteration, extra_terms, "deform (coarse)");
       result.coarse_mesh.faces = int(coarse->F.rows());
       result.coarse_mesh.iterations_run = cr.iterations_run;
       result.coarse_mesh.stop_reason = cr.stop_reason;
@@ -414,7 +417,13 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     result.iterations_run = it + 1;
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
-    if (on_iteration) on_iteration(log, V, F);
+    if (on_iteration && from_coarse) {
+      IterationLog numbered = log;
+      numbered.iteration += result.coarse_mesh.iterations_run;
+      on_iteration(numbered, V, F);
+    } else if (on_iteration) {
+      on_iteration(log, V, F);
+    }
 
     if (stop_on_convergence) {
       const auto iou_it = log.terms.find("sil_iou");

@@ -91,7 +91,8 @@ struct ImageFit {
 
 // Called after every accepted iteration with its log and the current positions of the welded working
 // mesh in the shared frame (#W by 3) and its faces (#F by 3). For progress displays; it must not
-// keep the references.
+// keep the references. With a coarse copy first (DeformConfig::coarse_mesh_faces) it sees the
+// copy's iterations with the copy's mesh, then the template's, numbered on after the copy's.
 using IterationCallback =
     std::function<void(const IterationLog& log, const MatX3d& V, const MatX3i& F)>;
 
