@@ -285,6 +285,93 @@ TEST(TemplateChoice, PicksTheRightKindForNineInTenDrawnGarments) {
   std::printf("template choice: %d of %d right; %s\n", right, total, misses.c_str());
 }
 
+// Tank tops whose armholes curve gradually from a wide strap down to the side (a muscle tank) or
+// sit deep in a short body (a cropped tank, shorter than the library's tank): no step in the
+// width marks the armhole, and the body is wider than tall. Still tanks, not skirts or a poncho.
+TEST(TemplateChoice, TanksWithGraduallyCurvedArmholesAndCroppedOnes) {
+  const std::vector<Drawn> tanks = {
+      {"muscle tank",
+       {"tank"},
+       {{0, 9}, {6.5, 0}, {15.5, 0}, {17, 12}, {23.5, 28}, {23.5, 38}, {24.5, 66}, {0, 67}}},
+      {"cropped tank",
+       {"tank"},
+       {{0, 9}, {7, 0}, {12, 0}, {13.5, 8}, {21, 19}, {21.5, 30}, {22, 40}, {0, 41}}},
+      {"wide cropped tank",
+       {"tank"},
+       {{0, 10}, {7, 0}, {11, 0}, {12.5, 8}, {23, 18}, {23.5, 26}, {24, 35}, {0, 36}}},
+  };
+  std::mt19937 rng(31);
+  for (const Drawn& d : tanks)
+    for (const bool photo : {false, true}) {
+      Framing framing;
+      framing.photo = photo;
+      const cv::Mat image = draw(d, rng, framing);
+      const cv::Mat mask = photo ? segmented_photo(image) : segmented(image);
+      const auto f = gg::silhouette_features(gg::upright_silhouette(mask));
+      EXPECT_GT(f.armhole, 0.2) << d.kind
+                                << (photo ? " (photo)"
+                                          : "");  // found below the straps, not at the top
+      const auto ranking = gg::rank_library_templates(mask);
+      EXPECT_EQ(ranking[0].name, "tank") << d.kind << (photo ? " (photo)" : "") << " -> "
+                                         << ranking[0].name << ", then " << ranking[1].name;
+    }
+  // A skirt has no neckline: its widening from the waist is no armhole.
+  std::mt19937 rng2(32);
+  const auto d = drawings();
+  const auto skirt =
+      *std::find_if(d.begin(), d.end(), [](const Drawn& x) { return x.kind == "a-line skirt"; });
+  EXPECT_LT(gg::silhouette_features(segmented(draw(skirt, rng2))).armhole, 0.1);
+}
+
+// Legs that touch, their gap closed by segmentation (GrabCut fills a thin slit) except for a
+// notch at the crotch, and a crotch slit beside a slanted hem, which crosses the bottom rows three
+// times without being sleeves.
+TEST(TemplateChoice, LegsWhoseGapTheMaskClosed) {
+  const auto closed = [](const cv::Mat& m) {
+    cv::Mat out;
+    cv::morphologyEx(m, out, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+    return out;
+  };
+  const Drawn touching{
+      "wide trousers, legs touching",
+      {"pants"},
+      {{0, 0}, {22, 0}, {26, 18}, {27, 60}, {29, 100}, {4, 100}, {1.5, 95}, {0.5, 40}, {0, 28}}};
+  std::mt19937 rng(41);
+  for (int i = 0; i < 2; ++i) {
+    const cv::Mat mask = closed(segmented(draw(touching, rng)));
+    const auto f = gg::silhouette_features(mask);
+    EXPECT_LT(f.leg_gap, 0.2);  // the gap is mostly gone, a notch remains
+    EXPECT_GT(f.hem_dip, 0.04);
+    const auto ranking = gg::rank_library_templates(mask);
+    EXPECT_EQ(ranking[0].name, "pants") << ranking[0].name << " " << ranking[0].score << ", then "
+                                        << ranking[1].name << " " << ranking[1].score;
+  }
+  // Segmentation closes gaps and never opens one: a template parting its legs more than a picture
+  // that shows a crotch notch costs a fraction of what the same difference costs the other way.
+  gg::SilhouetteFeatures closed_legs, parted;
+  closed_legs.hem_dip = 0.05;
+  parted.leg_gap = 0.6;
+  parted.hem_dip = 0.6;
+  EXPECT_LT(gg::feature_distance(closed_legs, parted),
+            0.5 * gg::feature_distance(parted, closed_legs));
+  gg::SilhouetteFeatures flat = closed_legs;  // no notch: no crotch seen, the gap counts in full
+  flat.hem_dip = 0;
+  parted.hem_dip = 0;
+  EXPECT_NEAR(gg::feature_distance(flat, parted), gg::feature_distance(parted, flat), 1e-12);
+  // Shorts: their legs closed but for a slit 3 px wide in the bottom 8%, the hem slanting by 8% of
+  // the height across (the picture slightly askew), with a ragged edge beside the slit.
+  cv::Mat shorts = cv::Mat::zeros(130, 170, CV_8U);
+  std::vector<cv::Point> outline = {{10, 5}, {160, 5}, {165, 110}, {5, 100}};
+  cv::fillPoly(shorts, std::vector<std::vector<cv::Point>>{outline}, cv::Scalar(255));
+  cv::rectangle(shorts, cv::Rect(84, 94, 3, 20), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(shorts, cv::Rect(92, 100, 2, 20), cv::Scalar(0), cv::FILLED);
+  const auto fs = gg::silhouette_features(shorts);
+  EXPECT_EQ(fs.sleeve_reach,
+            0.0);  // no sleeves: the runs beside the slit are no body between two arms
+  EXPECT_LT(fs.arm_gap, 0.02);
+}
+
 TEST(TemplateChoice, FitsProportionsFromTheSilhouette) {
   // A long-legged and a short-legged pair of shorts: the fitted length follows the picture.
   Drawn shortish{"shorts", {"shorts"}, {{0, 0}, {22, 0}, {25, 16}, {28, 36}, {5, 38}, {0, 28}}};

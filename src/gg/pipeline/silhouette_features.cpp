@@ -94,12 +94,22 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   int gap = 0;
   for (; row >= 0 && parted(row); --row) ++gap;
   f.leg_gap = gap >= std::max(2, H / 30) ? double(gap) / H : 0.0;  // a ragged hem row or two is no gap
+  // A sleeve row: crossed three or more times with a body between the outer runs that straddles
+  // the row's centre (at least a tenth of its extent on either side); a crotch slit beside a
+  // ragged or slanted hem also crosses a row three times, but its inner runs are off-centre
+  // slivers.
+  std::vector<char> sleeve_row(H, 0);
+  for (int y = 0; y < H; ++y) {
+    const RowRuns& r = rows[y];
+    const double c = 0.5 * (r.lo + r.hi), e = extent[y];
+    sleeve_row[y] = r.count >= 3 && r.inner_lo < c - 0.1 * e && r.inner_hi > c + 0.1 * e;
+  }
   int three = 0;
-  for (int y = 0; y < H; ++y) three += rows[y].count >= 3;
+  for (int y = 0; y < H; ++y) three += sleeve_row[y];
   f.arm_gap = double(three) / H;
   // The lowest band of such rows at least H/30 tall (a ragged or rotated hem row is no sleeve).
   for (int y = H - 1, band_rows = 0; y >= 0; --y) {
-    band_rows = rows[y].count >= 3 ? band_rows + 1 : 0;
+    band_rows = sleeve_row[y] ? band_rows + 1 : 0;
     if (band_rows >= std::max(3, H / 30)) {
       f.sleeve_reach = double(y + band_rows) / H;
       break;
@@ -107,7 +117,8 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   }
   // Torso: inner runs where sleeves stand apart, the whole extent elsewhere.
   std::vector<double> torso(H, 0);
-  for (int y = 0; y < H; ++y) torso[y] = rows[y].count >= 3 ? rows[y].inner_hi - rows[y].inner_lo + 1 : extent[y];
+  for (int y = 0; y < H; ++y)
+    torso[y] = sleeve_row[y] ? rows[y].inner_hi - rows[y].inner_lo + 1 : extent[y];
   // The underarm (or a sleeveless garment's armhole bottom): the lowest row in the top 60% whose
   // torso extent differs by a quarter from the row a tenth of the height below (sleeves wider
   // above it, straps narrower); compared over that span so a slightly askew armhole still counts.
@@ -119,6 +130,28 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
       underarm = y + k / 2;
       break;
     }
+  // Neck: the top contour (first inside row) at the centre column against its highest point.
+  const int cx = W / 2;
+  int top_centre = H, top = H;
+  for (int x = 0; x < W; ++x) {
+    int y = 0;
+    while (y < H && !m.at<uchar>(y, x)) ++y;
+    top = std::min(top, y);
+    if (std::abs(x - cx) <= std::max(1, W / 40)) top_centre = std::min(top_centre, y);
+  }
+  f.neck_dip = double(std::min(top_centre, H) - top) / H;
+  // A deep armhole curving gradually from the strap to the side (a muscle tank, a cropped tank)
+  // widens the torso by less than a quarter over any tenth of the height: in a garment with a
+  // neckline (a dip of 4% of the height or more; skirts and trousers have a flat waistband) the
+  // lowest row in the top 60% that widens by an eighth over the tenth of the height below it also
+  // counts, where the widening then stops (the sides run straight on for another tenth, by 6%),
+  // as a top's do below its armhole and a dress's flaring skirt does not.
+  if (f.neck_dip >= 0.04)
+    for (int y = 3 * H / 5; y >= 0; --y)
+      if (torso[y] <= 0.88 * torso[y + k] && torso[y + 2 * k] <= 1.06 * torso[y + k]) {
+        underarm = std::max(underarm, y + k / 2);
+        break;
+      }
   f.armhole = double(underarm) / H;
   std::vector<double> middle(torso.begin() + underarm, torso.begin() + std::min(H, underarm + std::max(1, 15 * H / 100)));
   std::nth_element(middle.begin(), middle.begin() + middle.size() / 2, middle.end());
@@ -137,16 +170,6 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   for (int y = 35 * H / 100; y + step < 9 * H / 10; ++y)
     if ((extent[y] - extent[y + step]) / max_extent >= 0.1) f.sleeve_end = std::max(f.sleeve_end, double(y + step) / H);
   f.sleeve_end = std::max(f.sleeve_end, f.sleeve_reach);
-  // Neck: the top contour (first inside row) at the centre column against its highest point.
-  const int cx = W / 2;
-  int top_centre = H, top = H;
-  for (int x = 0; x < W; ++x) {
-    int y = 0;
-    while (y < H && !m.at<uchar>(y, x)) ++y;
-    top = std::min(top, y);
-    if (std::abs(x - cx) <= std::max(1, W / 40)) top_centre = std::min(top_centre, y);
-  }
-  f.neck_dip = double(std::min(top_centre, H) - top) / H;
   // Crotch: the bottom contour (last inside row) the same way; the highest of the centre columns,
   // so a slit a few pixels wide counts.
   int bottom_centre = H, bottom = -1;
@@ -212,13 +235,20 @@ double feature_distance(const SilhouetteFeatures& a, const SilhouetteFeatures& b
   // Sleeves on both: how far they spread is how the garment was laid, not what it is, so the
   // bounding box and the row extents (which include the sleeves) count less than the body's.
   const double spread = a.sleeve_end > 0 && b.sleeve_end > 0 ? 0.3 : 1.0;
-  return spread * (1.5 * std::abs(a.aspect - b.aspect) + 3.0 * profile) + 1.5 * std::abs(a.leg_gap - b.leg_gap) +
+  // Segmentation closes gaps (GrabCut fills the slit between legs that touch) but never opens
+  // one: a template parting its legs more than the picture does costs less the more of a crotch
+  // notch the picture still shows.
+  const double leg_gap = a.leg_gap >= b.leg_gap
+                             ? a.leg_gap - b.leg_gap
+                             : (b.leg_gap - a.leg_gap) * (1.0 - 0.7 * notch(a.hem_dip));
+  return spread * (1.5 * std::abs(a.aspect - b.aspect) + 3.0 * profile) + 1.5 * leg_gap +
          2.0 * std::abs(a.arm_gap - b.arm_gap) + 2.0 * std::abs(a.neck_dip - b.neck_dip) +
          1.0 * std::abs(a.top_width - b.top_width) + 1.0 * std::abs(a.hem_width - b.hem_width) +
-         2.5 * std::abs(a.sleeve_reach - b.sleeve_reach) + 2.0 * torso + 1.5 * std::abs(a.length_ratio - b.length_ratio) +
-         1.5 * std::abs(a.flare - b.flare) + 1.0 * std::abs(a.shoulder_ratio - b.shoulder_ratio) +
-         2.0 * std::abs(notch(a.hem_dip) - notch(b.hem_dip)) + 2.0 * std::abs(a.armhole - b.armhole) +
-         2.5 * std::abs(a.sleeve_end - b.sleeve_end);
+         2.5 * std::abs(a.sleeve_reach - b.sleeve_reach) + 2.0 * torso +
+         1.5 * std::abs(a.length_ratio - b.length_ratio) + 1.5 * std::abs(a.flare - b.flare) +
+         1.0 * std::abs(a.shoulder_ratio - b.shoulder_ratio) +
+         2.0 * std::abs(notch(a.hem_dip) - notch(b.hem_dip)) +
+         2.0 * std::abs(a.armhole - b.armhole) + 2.5 * std::abs(a.sleeve_end - b.sleeve_end);
 }
 
 }  // namespace gg

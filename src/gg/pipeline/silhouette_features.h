@@ -16,22 +16,28 @@ struct SilhouetteFeatures {
   double aspect = 0;                    // log(height / width) of the bounding box
   std::array<double, kRows> width{};    // row extents at kRows heights, top to bottom, / max extent
   double leg_gap = 0;    // fraction of the height, from the bottom, where the centre column is empty between two lobes
-  double arm_gap = 0;    // fraction of the rows crossed three or more times (sleeves apart from the body)
+  // Fraction of the sleeve rows: crossed three or more times with a body between the outer runs
+  // that straddles the row's centre (sleeves apart from the body; a crotch slit beside a ragged
+  // hem crosses a row three times too, but only with off-centre slivers between).
+  double arm_gap = 0;
   double neck_dip = 0;   // depth of the top contour at the centre below its highest point / height
   double top_width = 0;  // mean extent of the top 5% of rows / max extent (waist, neck and shoulders)
   double hem_width = 0;  // mean extent of the bottom 5% of rows / max extent
   double symmetry = 0;   // IoU of the silhouette with its mirror image about its bounding box centre
-  // How far down the sleeves reach: the lowest row crossed three or more times (a sleeve apart
-  // from the body on either side) / height, 0 without such rows. Long sleeves hang to the hem,
+  // How far down the sleeves reach: the lowest sleeve row (a sleeve apart from the body on
+  // either side) / height, 0 without such rows. Long sleeves hang to the hem,
   // a T-shirt's stop in the top third, a dress's in its top fifth.
   double sleeve_reach = 0;
   // Proportions against the body rather than the bounding box, so sleeves at any angle do not
   // change them. The torso extent of a row is its whole extent, or, where the row is crossed three
   // or more times (sleeves apart from the body), the extent of its inner runs; the chest is the
-  // median torso extent between 40% and 60% of the height.
+  // median torso extent over the 15% of the height below the underarm.
   // Depth of the underarm (sleeveless: the armhole's bottom) below the top / height: the lowest
   // row in the top 60% whose torso extent differs by a quarter from the row 10% of the height
-  // below it (sleeves wider, straps narrower), plus 5%; 0 when there is none.
+  // below it (sleeves wider, straps narrower), plus 5%; 0 when there is none. With a neckline
+  // (neck_dip >= 0.04), an armhole curving gradually down from a wide strap (a muscle or cropped
+  // tank) counts too: the lowest row there that widens by an eighth over the next 10% of the
+  // height, below which the sides run straight (by 6%) for another 10%.
   double armhole = 0;
   std::array<double, kRows> torso{};  // torso extent at kRows heights / chest (at most 3)
   double length_ratio = 0;            // log(height / chest): tops ~0.2-0.5, dresses ~0.6-0.9
@@ -61,7 +67,9 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask);
 cv::Mat upright_silhouette(const cv::Mat& mask, double max_deg = 6.0);
 
 // Weighted L1 distance between two feature sets (0: same shape). Symmetry is not compared (every
-// template is symmetric); it tells how far an image's silhouette can be trusted.
+// template is symmetric); it tells how far an image's silhouette can be trusted. Not symmetric in
+// its arguments: a template (`templ`) whose legs part more than the picture's (`image`) costs less
+// the more of a crotch notch the picture shows, since segmentation closes gaps but never opens one.
 double feature_distance(const SilhouetteFeatures& image, const SilhouetteFeatures& templ);
 
 }  // namespace gg

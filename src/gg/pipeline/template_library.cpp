@@ -123,7 +123,8 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
   const SilhouetteFeatures target = silhouette_features(upright);
   const SilhouetteFeatures target_strapless = silhouette_features(without_thin_straps(upright));
   std::vector<TemplateMatch> ranking;
-  constexpr double kAtLimit = 0.1, kPrior = 0.12, kTypical = 3.0, kTypicalFlare = 2.0;
+  constexpr double kAtLimit = 0.1, kPrior = 0.12, kTypical = 3.0, kTypicalTop = 1.0,
+                   kTypicalFlare = 2.0;
   static const char* const kFitted[] = {"length", "sleeve_length", "chest", "hem", "width", "leg_opening", "sleeve_angle", "strap"};
   for (const templates::GarmentKind& kind : templates::garment_library()) {
     templates::ParameterValues v = templates::resolve_parameters(kind, {});
@@ -145,9 +146,11 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
     const bool strapped = templates::find_parameter(kind, "strap") != nullptr;
     const bool sleeved = templates::find_parameter(kind, "sleeve_length") != nullptr;
     const double kind_cost = kind_complexity(kind.name);
+    const bool top = kind.kind == "top";
     // Typicality: a garment fitted shorter for its width than its kind at its defaults (a dress
     // at its shortest and widest has a top's shape) pays kTypical per unit of log length / chest
-    // it is short by; one fitted with less flare than its kind's (a T-shirt dress with a straight
+    // it is short by, a top only kTypicalTop (a cropped tank or T-shirt is still one, shorter than
+    // the library's); one fitted with less flare than its kind's (a T-shirt dress with a straight
     // hem is a long T-shirt) kTypicalFlare per unit of hem / chest.
     const SilhouetteFeatures usual = silhouette_features(pattern_front_mask(kind.make(v)));
     const auto distance = [&](const templates::ParameterValues& values) {
@@ -160,7 +163,8 @@ std::vector<TemplateMatch> rank_library_templates(const cv::Mat& mask) {
       if (sleeved && target.sleeve_end >= 0.6)
         for (const double deg : {20.0, 40.0}) d = std::min(d, feature_distance(target, silhouette_features(lower_sleeves(front, deg))));
       const double typicality =
-          kTypical * std::max(0.0, usual.length_ratio - tf.length_ratio) + kTypicalFlare * std::max(0.0, usual.flare - tf.flare);
+          (top ? kTypicalTop : kTypical) * std::max(0.0, usual.length_ratio - tf.length_ratio) +
+          kTypicalFlare * std::max(0.0, usual.flare - tf.flare);
       return d + typicality + prior(values) + kind_cost;
     };
     double best = distance(v);
