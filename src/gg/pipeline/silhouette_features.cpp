@@ -145,11 +145,13 @@ SilhouetteFeatures silhouette_features(const cv::Mat& mask) {
   // neckline (a dip of 4% of the height or more; skirts and trousers have a flat waistband) the
   // lowest row in the top 60% that widens by an eighth over the tenth of the height below it also
   // counts, where the widening then stops (the sides run straight on for another tenth, by 6%),
-  // as a top's do below its armhole and a dress's flaring skirt does not.
+  // as a top's do below its armhole and a dress's flaring skirt does not; and only a tenth of the
+  // height or more below the step found above (which then was the top of the curve: a strap's
+  // foot), so a bodice's shallow armhole stays where the step puts it.
   if (f.neck_dip >= 0.04)
     for (int y = 3 * H / 5; y >= 0; --y)
       if (torso[y] <= 0.88 * torso[y + k] && torso[y + 2 * k] <= 1.06 * torso[y + k]) {
-        underarm = std::max(underarm, y + k / 2);
+        if (y + k / 2 >= underarm + k) underarm = y + k / 2;
         break;
       }
   f.armhole = double(underarm) / H;

@@ -37,7 +37,8 @@ struct SilhouetteFeatures {
   // below it (sleeves wider, straps narrower), plus 5%; 0 when there is none. With a neckline
   // (neck_dip >= 0.04), an armhole curving gradually down from a wide strap (a muscle or cropped
   // tank) counts too: the lowest row there that widens by an eighth over the next 10% of the
-  // height, below which the sides run straight (by 6%) for another 10%.
+  // height, below which the sides run straight (by 6%) for another 10%, where that lies 10% of
+  // the height or more below the step (which then only marked the strap's foot).
   double armhole = 0;
   std::array<double, kRows> torso{};  // torso extent at kRows heights / chest (at most 3)
   double length_ratio = 0;            // log(height / chest): tops ~0.2-0.5, dresses ~0.6-0.9
