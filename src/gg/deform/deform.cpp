@@ -6,7 +6,6 @@
 #include <limits>
 #include <optional>
 
-
 #include <fmt/core.h>
 
 #include "gg/core/errors.h"
@@ -358,8 +357,8 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   const int iteration_bound = from_coarse ? std::min(cfg.iterations, cfg.fine_iterations) : cfg.iterations;
   Eigen::MatrixXd best_P = P;
   double best_total = std::numeric_limits<double>::infinity();
-  Adam adam(P.rows(), P.cols(), {.lr = from_coarse ? cfg.fine_learning_rate : cfg.learning_rate});
   double base_lr = from_coarse ? cfg.fine_learning_rate : cfg.learning_rate;
+  Adam adam(P.rows(), P.cols(), {.lr = base_lr});
   // Adam's first steps have about the full step size in every coordinate: from a coarse shape
   // that would undo much of the fit, so the step grows linearly over this many iterations.
   constexpr int kWarmupFromCoarse = 30;
