@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numeric>
 
 #include "gg/core/errors.h"
 #include "gg/core/parallel.h"
