@@ -104,12 +104,31 @@ std::string format_status(const IterationLog& log) {
 
 bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
+// The polish relaxes triangles below polish_min_angle, or below the template's own 1st-percentile
+// smallest angle where that is larger, up to polish_max_angle.
+double polish_threshold(const DeformConfig& cfg, const MatX3d& V0, const MatX3i& F) {
+  if (!(cfg.polish_max_angle > cfg.polish_min_angle) || F.rows() == 0) return cfg.polish_min_angle;
+  Eigen::VectorXd a = triangle_min_angles(V0, F);
+  const auto k = std::ptrdiff_t(std::floor(0.01 * double(a.size() - 1)));
+  std::nth_element(a.data(), a.data() + k, a.data() + a.size());
+  return std::clamp(a[k], cfg.polish_min_angle, cfg.polish_max_angle);
+}
+
+// How far iteration i is through the fixed-length run's weight change: 0 until cd_decay_start,
+// then linear to 1 at the last iteration.
+double schedule_progress(const DeformConfig& c, int i) {
+  if (i < c.cd_decay_start || c.iterations <= c.cd_decay_start + 1) return 0.0;
+  return std::clamp(double(i - c.cd_decay_start) / double(c.iterations - 1 - c.cd_decay_start), 0.0, 1.0);
+}
 }  // namespace
 
 double chamfer_schedule(const DeformConfig& c, int i) {
-  if (i < c.cd_decay_start || c.iterations <= c.cd_decay_start + 1) return 1.0;
-  const double u = double(i - c.cd_decay_start) / double(c.iterations - 1 - c.cd_decay_start);
-  return 1.0 + (c.cd_decay_final - 1.0) * std::clamp(u, 0.0, 1.0);
+  return 1.0 + (c.cd_decay_final - 1.0) * schedule_progress(c, i);
+}
+
+double final_weight_schedule(const DeformConfig& c, const std::string& name, int i) {
+  const auto f = c.final_weights.find(name);
+  return f == c.final_weights.end() ? 1.0 : 1.0 + (f->second - 1.0) * schedule_progress(c, i);
 }
 
 DeformObjective make_deform_objective(const JacobianDeformer& deformer,
@@ -121,6 +140,8 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
   for (const char* name : {"cd", "cdrev"}) {
     weights.set_schedule(name, [cfg](int it) { return chamfer_schedule(cfg, it); });
   }
+  for (const auto& [name, factor] : cfg.final_weights)
+    weights.set_schedule(name, [cfg, name](int it) { return final_weight_schedule(cfg, name, it); });
   if (cfg.embed_every > 1) {
     const int every = cfg.embed_every;
     weights.set_schedule("embed", [every](int it) { return it % every == 0 ? 1.0 : 0.0; });
@@ -342,15 +363,35 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     if (auto* c = dynamic_cast<ChamferTerm*>(term.get())) chamfer_term = c;
   }
   if (stop_on_convergence) {
-    const double final_factor = cfg.cd_decay_final;
+    // How far the run is through the weight change that starts with phase 1 (0 before, 1 after).
     const int length = cfg.cd_decay_length;
-    auto schedule = [decay_start, final_factor, length](int it) {
-      if (*decay_start < 0 || it < *decay_start) return 1.0;
-      if (length <= 0) return final_factor;
-      const double u = std::clamp(double(it - *decay_start) / double(length), 0.0, 1.0);
-      return 1.0 + (final_factor - 1.0) * u;
+    auto progress = [decay_start, length](int it) {
+      if (*decay_start < 0 || it < *decay_start) return 0.0;
+      if (length <= 0) return 1.0;
+      return std::clamp(double(it - *decay_start) / double(length), 0.0, 1.0);
     };
-    for (const char* name : {"cd", "cdrev"}) objective.weights().set_schedule(name, schedule);
+    std::map<std::string, double> finals = cfg.final_weights;
+    finals["cd"] = finals["cdrev"] = cfg.cd_decay_final;
+    for (const auto& [name, f] : finals) {
+      const double factor = f;
+      objective.weights().set_schedule(name, [progress, factor](int it) { return 1.0 + (factor - 1.0) * progress(it); });
+    }
+    if (from_coarse) {
+      // From a coarse shape: full Chamfer weight (starting at cd_decay_final drifted from the
+      // guide) and the copy's final factors for the others, so the template keeps the copy's fit
+      // to the mask; the Laplacian weight is also scaled by the ratio of face counts (about the
+      // squared ratio of mean edge lengths), so a smooth displacement costs what it cost on the
+      // copy: at the copy's weight the term pulled at the kinks the carry leaves along the copy's
+      // edges, against the fit.
+      finals.erase("cd");
+      finals.erase("cdrev");
+      finals.emplace("lap", 1.0);
+      finals["lap"] *= double(result.coarse_mesh.faces) / double(nF);
+      for (const auto& [name, f] : finals) {
+        const double factor = f;
+        objective.weights().set_schedule(name, [factor](int) { return factor; });
+      }
+    }
   }
 
   // --- optimisation ------------------------------------------------------------------------
@@ -363,6 +404,17 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   // that would undo much of the fit, so the step grows linearly over this many iterations.
   constexpr int kWarmupFromCoarse = 30;
   const int warmup = from_coarse ? kWarmupFromCoarse : 0;
+
+  // The result is the running average of the iterates over the final phase (average_iterations):
+  // their mean while fewer than that many, then an exponential moving average with that time
+  // constant. It smooths out the step-to-step noise of the randomly drawn views and samples.
+  Eigen::MatrixXd mean_P;
+  int averaged = 0;
+  auto in_final_phase = [&](int it) {
+    if (from_coarse) return it >= warmup;
+    if (!stop_on_convergence) return it >= cfg.cd_decay_start;
+    return *decay_start >= 0 && it >= *decay_start + cfg.cd_decay_length;
+  };
 
   Progress progress(label, iteration_bound);
   MatX3d V = V0;
@@ -379,6 +431,7 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     }
     ++result.rollbacks;
     P = best_P;
+    averaged = 0;
     adam.reset();
     base_lr *= cfg.rollback_lr_factor;
     adam.set_lr(base_lr);
@@ -414,6 +467,10 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     }
     result.history.push_back(log);
     result.iterations_run = it + 1;
+    if (cfg.average_iterations > 0 && in_final_phase(it)) {
+      if (averaged++ == 0) mean_P = P;
+      else mean_P += (P - mean_P) / double(std::min(averaged, cfg.average_iterations));
+    }
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
     if (on_iteration && from_coarse) {
@@ -464,6 +521,10 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
       result.iterations_run == iteration_bound) {
     result.stop_reason = fmt::format("completed {} iterations (the upper bound) before converging", iteration_bound);
   }
+  if (averaged > 0) {
+    P = mean_P;
+    result.averaged_iterations = averaged;
+  }
   V = deformer.solve(P.topRows(3 * nF), P.row(3 * nF));
   if (!V.allFinite() || V.cwiseAbs().maxCoeff() > kDivergedCoordinate) {
     V = deformer.solve(best_P.topRows(3 * nF), best_P.row(3 * nF));
@@ -472,7 +533,10 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   }
   progress.finish(result.history.empty() ? result.stop_reason : format_status(result.history.back()));
   if (cfg.polish_min_angle > 0.0 && !result.failed_numerically) {
-    result.polish = timer.time("polish", [&] { return relax_slivers(V, F, {.min_angle_deg = cfg.polish_min_angle}); });
+    const double threshold = polish_threshold(cfg, V0, F);
+    result.polish = timer.time("polish", [&] {
+      return relax_slivers(V, F, {.min_angle_deg = threshold, .keep_above_deg = std::max(40.0, threshold)});
+    });
   } else {
     result.polish.min_angle_before = result.polish.min_angle_after = triangle_min_angles(V, F).minCoeff();
   }

@@ -49,6 +49,8 @@ struct DeformResult {
   };
   std::vector<PhaseChange> convergence;
   int rollbacks = 0;
+  // Iterates averaged into the result (DeformConfig::average_iterations; 0: V is the last iterate).
+  int averaged_iterations = 0;
   // True when the run stopped because non-finite values came back after every rollback: V is
   // then the best iterate, not a converged result, and commands refuse to publish it (exit 3).
   bool failed_numerically = false;
@@ -136,7 +138,7 @@ struct SilhouetteTarget {
 // (cd, cdrev), lap, triag, open (only with openings), repel, 2d (only with a positive weight; its
 // bank of max(48, views) guide renders is drawn here from a stream seeded by config.seed), sil
 // (only with a target), jac. Weights from config.weights, cd and cdrev scaled by
-// chamfer_schedule, embed (a term the caller adds) active only every config.embed_every iterations. loops: the template's openings (closed boundary loops, ordered vertices).
+// chamfer_schedule, those in config.final_weights by final_weight_schedule, embed (a term the caller adds) active only every config.embed_every iterations. loops: the template's openings (closed boundary loops, ordered vertices).
 DeformObjective make_deform_objective(const JacobianDeformer& deformer,
                                       const Eigen::Ref<const MatX3d>& G,
                                       const Eigen::Ref<const MatX3i>& GF, const DeformConfig& config,
@@ -146,5 +148,8 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
 // The deformation schedule's Chamfer weight multiplier at iteration i (1 until cd_decay_start,
 // then linear to cd_decay_final at the last iteration).
 double chamfer_schedule(const DeformConfig& config, int iteration);
+// The multiplier of weight `name` at iteration i: 1 until cd_decay_start, then linear to its
+// factor in config.final_weights (1 when it has none) at the last iteration.
+double final_weight_schedule(const DeformConfig& config, const std::string& name, int iteration);
 
 }  // namespace gg

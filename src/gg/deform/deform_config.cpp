@@ -102,16 +102,29 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     else if (key == "seed") read_field(j, "seed", c.seed, source);
     else if (key == "cd_decay_start") read_field(j, "cd_decay_start", c.cd_decay_start, source);
     else if (key == "cd_decay_final") read_field(j, "cd_decay_final", c.cd_decay_final, source);
+    else if (key == "final_weights") {
+      if (!value.is_object()) throw InvalidInputError(fmt::format("{}: 'final_weights' must be an object", source));
+      for (const auto& [name, f] : value.items()) {
+        if (!f.is_number() || !std::isfinite(f.get<double>()) || f.get<double>() < 0.0)
+          throw InvalidInputError(fmt::format("{}: final_weights '{}' must be a number >= 0", source, name));
+        check_weight(name, 1.0, source);
+        if (name == "cd" || name == "cdrev")
+          throw InvalidInputError(fmt::format("{}: final_weights: the Chamfer weights' final factor is cd_decay_final", source));
+        c.final_weights[name] = f.get<double>();
+      }
+    }
     else if (key == "embed_every") read_field(j, "embed_every", c.embed_every, source);
     else if (key == "conf_rest_every") read_field(j, "conf_rest_every", c.conf_rest_every, source);
     else if (key == "guide_resample_every") read_field(j, "guide_resample_every", c.guide_resample_every, source);
     else if (key == "mesh_resample_every") read_field(j, "mesh_resample_every", c.mesh_resample_every, source);
     else if (key == "coarse_view_size") read_field(j, "coarse_view_size", c.coarse_view_size, source);
     else if (key == "polish_min_angle") read_field(j, "polish_min_angle", c.polish_min_angle, source);
+    else if (key == "polish_max_angle") read_field(j, "polish_max_angle", c.polish_max_angle, source);
     else if (key == "coarse_views") read_field(j, "coarse_views", c.coarse_views, source);
     else if (key == "coarse_mesh_faces") read_field(j, "coarse_mesh_faces", c.coarse_mesh_faces, source);
     else if (key == "fine_iterations") read_field(j, "fine_iterations", c.fine_iterations, source);
     else if (key == "fine_learning_rate") read_field(j, "fine_learning_rate", c.fine_learning_rate, source);
+    else if (key == "average_iterations") read_field(j, "average_iterations", c.average_iterations, source);
     else if (key == "coarse_samples") read_field(j, "coarse_samples", c.coarse_samples, source);
     else if (key == "stop_window") read_field(j, "stop_window", c.stop_window, source);
     else if (key == "stop_rel_change") read_field(j, "stop_rel_change", c.stop_rel_change, source);
@@ -148,8 +161,12 @@ DeformConfig deform_config_from_json(const nlohmann::json& j, const std::string&
     throw InvalidInputError(fmt::format("{}: conf_rest_every must be >= 0", source));
   if (!(c.polish_min_angle >= 0.0 && c.polish_min_angle < 60.0))
     throw InvalidInputError(fmt::format("{}: polish_min_angle must be in [0, 60) degrees", source));
+  if (!(c.polish_max_angle >= 0.0 && c.polish_max_angle < 60.0))
+    throw InvalidInputError(fmt::format("{}: polish_max_angle must be in [0, 60) degrees", source));
   if (c.coarse_mesh_faces != 0 && c.coarse_mesh_faces < 100)
     throw InvalidInputError(fmt::format("{}: coarse_mesh_faces must be 0 (off) or at least 100", source));
+  if (c.average_iterations < 0)
+    throw InvalidInputError(fmt::format("{}: average_iterations must be >= 0 (0: the last iterate)", source));
   if (c.fine_iterations < 1) throw InvalidInputError(fmt::format("{}: fine_iterations must be at least 1", source));
   if (!(c.fine_learning_rate > 0.0 && std::isfinite(c.fine_learning_rate)))
     throw InvalidInputError(fmt::format("{}: fine_learning_rate must be positive", source));
@@ -179,6 +196,8 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["weights"] = c.weights;
   j["cd_decay_start"] = c.cd_decay_start;
   j["cd_decay_final"] = c.cd_decay_final;
+  j["final_weights"] = nlohmann::json::object();
+  for (const auto& [name, f] : c.final_weights) j["final_weights"][name] = f;
   j["conf_rest_every"] = c.conf_rest_every;
   j["embed_every"] = c.embed_every;
   j["guide_resample_every"] = c.guide_resample_every;
@@ -188,7 +207,9 @@ nlohmann::json to_json(const DeformConfig& c) {
   j["coarse_mesh_faces"] = c.coarse_mesh_faces;
   j["fine_iterations"] = c.fine_iterations;
   j["fine_learning_rate"] = c.fine_learning_rate;
+  j["average_iterations"] = c.average_iterations;
   j["polish_min_angle"] = c.polish_min_angle;
+  j["polish_max_angle"] = c.polish_max_angle;
   j["coarse_samples"] = c.coarse_samples;
   j["stop_window"] = c.stop_window;
   j["stop_rel_change"] = c.stop_rel_change;

@@ -35,6 +35,9 @@ struct DeformConfig {
   // `cd_decay_final` times their value at the last iteration (the paper decays w_CD after 500).
   int cd_decay_start = 500;
   double cd_decay_final = 0.25;
+  // ... and over the same iterations each weight named here (any but cd and cdrev) changes
+  // linearly to this many times its value: {"sil": 2} doubles the silhouette weight.
+  std::map<std::string, double> final_weights;
 
   // The image-embedding term (`embed`, gg/models) is evaluated only at iterations that are a
   // multiple of embed_every (1 = every iteration); in between it is inactive: no value, no gradient,
@@ -81,10 +84,20 @@ struct DeformConfig {
   int fine_iterations = 100;
   double fine_learning_rate = 0.015;
 
+  // The result: 0 = the last iterate; N > 0 = the average of the iterates of the final phase (at
+  // the final Chamfer weight once the decay is over; from a coarse copy's shape, once the step has
+  // grown; without the convergence stop, from cd_decay_start), their mean over the first N and
+  // then an exponential moving average with a time constant of N iterations.
+  int average_iterations = 0;
+
   // After the last iteration, vertices of triangles whose smallest angle is below this many degrees
   // take small tangential moves (boundary vertices: along their boundary) where that raises the
   // angle around them (gg/mesh/relax_slivers.h); 0 = off.
   double polish_min_angle = 30.0;
+  // ... or, where it is larger, below the template's own 1st-percentile smallest angle, but at most
+  // this many degrees (0 or not above polish_min_angle = polish_min_angle only): a fine, regular
+  // template is kept near its own triangle shapes.
+  double polish_max_angle = 0.0;
 
   // Robustness: on a NaN/Inf the run returns to the best iterate and multiplies the step by
   // `rollback_lr_factor`, at most `max_rollbacks` times.

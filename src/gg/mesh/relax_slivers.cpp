@@ -56,6 +56,7 @@ SliverRelaxResult relax_slivers(MatX3d& V, const Eigen::Ref<const MatX3i>& F, co
 
   Eigen::VectorXd angle = triangle_min_angles(V, F);
   SliverRelaxResult r;
+  r.threshold_deg = o.min_angle_deg;
   r.min_angle_before = angle.size() ? angle.minCoeff() : 0.0;
   r.faces_below_before = int((angle.array() < o.min_angle_deg).count());
   const double cos_turn = std::cos(o.max_turn_deg * std::numbers::pi / 180.0);

@@ -22,6 +22,7 @@ struct SliverRelaxOptions {
 };
 
 struct SliverRelaxResult {
+  double threshold_deg = 0;      // the options' min_angle_deg (0: no polish ran)
   int moved_vertices = 0;        // distinct vertices that moved
   int faces_below_before = 0;    // triangles below min_angle_deg before and after
   int faces_below_after = 0;

@@ -47,7 +47,9 @@ nlohmann::json deform_report(const TriMesh& templ, const TriMesh& result, const 
   }
   j["convergence_trace"] = trace;
   j["rollbacks"] = r.rollbacks;
-  j["polish"] = {{"moved_vertices", r.polish.moved_vertices},
+  j["averaged_iterations"] = r.averaged_iterations;
+  j["polish"] = {{"threshold_deg", r.polish.threshold_deg},
+                 {"moved_vertices", r.polish.moved_vertices},
                  {"faces_below_before", r.polish.faces_below_before},
                  {"faces_below_after", r.polish.faces_below_after},
                  {"min_angle_before_deg", r.polish.min_angle_before},

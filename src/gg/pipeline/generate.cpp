@@ -49,7 +49,14 @@ DeformConfig GenerateOptions::default_generate_config() {
   DeformConfig c;
   c.weights["sil"] = 2.0;
   c.weights["triag"] = 10.0;
-  c.weights["lap"] = 5.0;
+  c.weights["lap"] = 7.5;
+  // Once the run has converged at full weight the silhouette weight doubles instead of the Chamfer
+  // weights falling, and the result is the average of the final phase's iterates (docs/PERFORMANCE.md,
+  // sixth round): higher silhouette IoU and lower Chamfer on the measured pictures.
+  c.cd_decay_final = 1.0;
+  c.final_weights = {{"sil", 2.0}, {"open", 10.0}};
+  c.average_iterations = 25;
+  c.polish_max_angle = 40.0;
   // Stop when converged (docs/PERFORMANCE.md, "generate end to end"): --iterations is the upper bound.
   c.stop_window = 50;
   // With the stop on, coarse_view_size (128^2 views until the first convergence) applies. The
