@@ -45,15 +45,20 @@ namespace fs = std::filesystem;
 DeformConfig GenerateOptions::default_generate_config() {
   // Measured on the example pictures (docs/GENERATE.md): the silhouette term, and stronger
   // triangle and Laplacian terms, which keep triangles healthy when a template must grow (T-shirt
-  // sleeves toward a long-sleeve picture) at a small cost in silhouette IoU.
+  // sleeves toward a long-sleeve picture) at a small cost in silhouette IoU; lap 7.5 rather than 5
+  // since the silhouette weight doubles in the final phase (5 folded more edges on that picture).
   DeformConfig c;
   c.weights["sil"] = 2.0;
   c.weights["triag"] = 10.0;
   c.weights["lap"] = 7.5;
   // Once the run has converged at full weight the silhouette weight doubles instead of the Chamfer
-  // weights falling, and the result is the average of the final phase's iterates (docs/PERFORMANCE.md,
-  // sixth round): higher silhouette IoU and lower Chamfer on the measured pictures.
+  // weights falling, the result is the average of the final phase's iterates and the polish mends
+  // triangles up to the template's own 1st-percentile angle (docs/DEFORM.md, "The final phase";
+  // docs/PERFORMANCE.md, sixth round): higher silhouette IoU, lower Chamfer, better angles.
+  // Over 100 iterations the silhouette weight doubles and the opening weight grows tenfold (with the
+  // silhouette pull up, the long-sleeve picture pinched its neck to 0.90 of its shape ratio).
   c.cd_decay_final = 1.0;
+  c.cd_decay_length = 100;
   c.final_weights = {{"sil", 2.0}, {"open", 10.0}};
   c.average_iterations = 25;
   c.polish_max_angle = 40.0;
