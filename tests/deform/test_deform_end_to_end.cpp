@@ -22,12 +22,7 @@
 
 namespace {
 
-gg::TriMesh barrel_target() {
-  // Wider in the middle than the tube, closed at both ends.
-  return gg::make_loft({{-0.5, 0.30, 0.30}, {-0.25, 0.45, 0.40}, {0.0, 0.55, 0.45},
-                        {0.25, 0.45, 0.40}, {0.5, 0.30, 0.30}},
-                       32, 4);
-}
+gg::TriMesh barrel_target() { return gg::test::barrel_guide(); }
 
 gg::DeformConfig small_config() {
   gg::DeformConfig c;

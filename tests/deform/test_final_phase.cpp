@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "deform/test_loss_common.h"
 #include "gg/core/errors.h"
 #include "gg/core/log.h"
 #include "gg/deform/deform.h"
@@ -22,11 +23,7 @@ namespace {
 
 using gg::MatX3d;
 
-gg::TriMesh barrel() {
-  return gg::make_loft({{-0.5, 0.30, 0.30}, {-0.25, 0.45, 0.40}, {0.0, 0.55, 0.45},
-                        {0.25, 0.45, 0.40}, {0.5, 0.30, 0.30}},
-                       32, 4);
-}
+gg::TriMesh barrel() { return gg::test::barrel_guide(); }
 
 gg::DeformConfig quick_config() {
   gg::DeformConfig c;
@@ -47,7 +44,8 @@ class WeightRecorder : public gg::LossTerm {
       : LossTerm("embed", gg::LossDomain::kPositions), seen_(std::move(seen)) {}
   bool draws_random() const override { return false; }
   double value_and_gradient(const gg::LossState& s, MatX3d* grad, gg::LossLog& log) override {
-    for (const char* w : {"cd", "cdrev", "sil", "lap", "open"}) (*seen_)[s.iteration][w] = s.weight(w);
+    for (const char* w : {"cd", "cdrev", "sil", "lap", "open"})
+      (*seen_)[s.iteration][w] = s.weight(w);
     if (grad) grad->setZero(s.V.rows(), 3);
     log["embed"] = 0.0;
     return 0.0;
@@ -135,7 +133,8 @@ TEST(FinalPhase, TheStageFromACoarseCopyKeepsTheCopysFinalWeights) {
   c.coarse_mesh_faces = 400;
   c.fine_iterations = 5;
   auto seen = std::make_shared<WeightRecorder::Table>();
-  const gg::DeformResult r = gg::deform_to_guide(templ, gg::make_dress_guide_mesh(), c, {}, {}, recorder(seen));
+  const gg::DeformResult r =
+      gg::deform_to_guide(templ, gg::make_dress_guide_mesh(), c, {}, {}, recorder(seen));
   ASSERT_GT(r.coarse_mesh.faces, 0) << r.coarse_mesh.skipped;
   ASSERT_EQ(r.iterations_run, 5);
   // The recorder's table is keyed by each run's own iteration: the template's overwrote the
@@ -143,7 +142,8 @@ TEST(FinalPhase, TheStageFromACoarseCopyKeepsTheCopysFinalWeights) {
   for (int it = 0; it < 5; ++it) {
     EXPECT_DOUBLE_EQ(seen->at(it).at("cd"), 50.0);
     EXPECT_DOUBLE_EQ(seen->at(it).at("sil"), 6.0);
-    EXPECT_NEAR(seen->at(it).at("lap"), 3.0 * double(r.coarse_mesh.faces) / double(templ.F.rows()), 1e-14);
+    EXPECT_NEAR(seen->at(it).at("lap"), 3.0 * double(r.coarse_mesh.faces) / double(templ.F.rows()),
+                1e-14);
     EXPECT_DOUBLE_EQ(seen->at(it).at("open"), 1.0);
   }
 }
@@ -217,7 +217,8 @@ TEST(FinalPhase, ConfigKeysAreReadAndChecked) {
   gg::DeformConfig defaults;
   defaults.final_weights = {{"open", 10.0}};
   const gg::DeformConfig c = gg::deform_config_from_json(
-      {{"final_weights", {{"sil", 2.5}}}, {"average_iterations", 25}, {"polish_max_angle", 40.0}}, "test", defaults);
+      {{"final_weights", {{"sil", 2.5}}}, {"average_iterations", 25}, {"polish_max_angle", 40.0}},
+      "test", defaults);
   // Merged into the defaults' factors, as "weights" is.
   EXPECT_EQ(c.final_weights, (std::map<std::string, double>{{"open", 10.0}, {"sil", 2.5}}));
   EXPECT_EQ(c.average_iterations, 25);
@@ -227,10 +228,16 @@ TEST(FinalPhase, ConfigKeysAreReadAndChecked) {
   EXPECT_EQ(gg::deform_config_from_json(j, "test").final_weights, c.final_weights);
   EXPECT_EQ(j.at("average_iterations"), 25);
   EXPECT_EQ(j.at("polish_max_angle"), 40.0);
-  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"sil", -1.0}}}}, "test"), gg::InvalidInputError);
-  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"silhouette", 2.0}}}}, "test"), gg::InvalidInputError);
-  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"cd", 0.5}}}}, "test"), gg::InvalidInputError);
-  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", 2.0}}, "test"), gg::InvalidInputError);
-  EXPECT_THROW(gg::deform_config_from_json({{"average_iterations", -2}}, "test"), gg::InvalidInputError);
-  EXPECT_THROW(gg::deform_config_from_json({{"polish_max_angle", 60.0}}, "test"), gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"sil", -1.0}}}}, "test"),
+               gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"silhouette", 2.0}}}}, "test"),
+               gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", {{"cd", 0.5}}}}, "test"),
+               gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"final_weights", 2.0}}, "test"),
+               gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"average_iterations", -2}}, "test"),
+               gg::InvalidInputError);
+  EXPECT_THROW(gg::deform_config_from_json({{"polish_max_angle", 60.0}}, "test"),
+               gg::InvalidInputError);
 }

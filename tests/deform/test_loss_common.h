@@ -15,6 +15,16 @@
 
 namespace gg::test {
 
+// A closed barrel, wider in the middle than make_tube(0.3, 1.0, ...): the end-to-end tests' guide.
+inline TriMesh barrel_guide() {
+  return make_loft({{-0.5, 0.30, 0.30},
+                    {-0.25, 0.45, 0.40},
+                    {0.0, 0.55, 0.45},
+                    {0.25, 0.45, 0.40},
+                    {0.5, 0.30, 0.30}},
+                   32, 4);
+}
+
 // Adds uniform noise of amplitude `amp` to every coordinate.
 inline MatX3d jitter(const MatX3d& V, double amp, std::uint64_t seed) {
   Rng rng(seed);

@@ -118,7 +118,8 @@ double polish_threshold(const DeformConfig& cfg, const MatX3d& V0, const MatX3i&
 // then linear to 1 at the last iteration.
 double schedule_progress(const DeformConfig& c, int i) {
   if (i < c.cd_decay_start || c.iterations <= c.cd_decay_start + 1) return 0.0;
-  return std::clamp(double(i - c.cd_decay_start) / double(c.iterations - 1 - c.cd_decay_start), 0.0, 1.0);
+  return std::clamp(double(i - c.cd_decay_start) / double(c.iterations - 1 - c.cd_decay_start), 0.0,
+                    1.0);
 }
 }  // namespace
 
@@ -141,7 +142,8 @@ DeformObjective make_deform_objective(const JacobianDeformer& deformer,
     weights.set_schedule(name, [cfg](int it) { return chamfer_schedule(cfg, it); });
   }
   for (const auto& [name, factor] : cfg.final_weights)
-    weights.set_schedule(name, [cfg, name](int it) { return final_weight_schedule(cfg, name, it); });
+    weights.set_schedule(name,
+                         [cfg, name](int it) { return final_weight_schedule(cfg, name, it); });
   if (cfg.embed_every > 1) {
     const int every = cfg.embed_every;
     weights.set_schedule("embed", [every](int it) { return it % every == 0 ? 1.0 : 0.0; });
@@ -374,7 +376,8 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     finals["cd"] = finals["cdrev"] = cfg.cd_decay_final;
     for (const auto& [name, f] : finals) {
       const double factor = f;
-      objective.weights().set_schedule(name, [progress, factor](int it) { return 1.0 + (factor - 1.0) * progress(it); });
+      objective.weights().set_schedule(
+          name, [progress, factor](int it) { return 1.0 + (factor - 1.0) * progress(it); });
     }
     if (from_coarse) {
       // From a coarse shape: full Chamfer weight (starting at cd_decay_final drifted from the
@@ -468,8 +471,10 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
     result.history.push_back(log);
     result.iterations_run = it + 1;
     if (cfg.average_iterations > 0 && in_final_phase(it)) {
-      if (averaged++ == 0) mean_P = P;
-      else mean_P += (P - mean_P) / double(std::min(averaged, cfg.average_iterations));
+      if (averaged++ == 0)
+        mean_P = P;
+      else
+        mean_P += (P - mean_P) / double(std::min(averaged, cfg.average_iterations));
     }
     timer.time("adam", [&] { adam.step(P, grad_P); });
     progress.update(it + 1, format_status(log));
@@ -535,7 +540,8 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
   if (cfg.polish_min_angle > 0.0 && !result.failed_numerically) {
     const double threshold = polish_threshold(cfg, V0, F);
     result.polish = timer.time("polish", [&] {
-      return relax_slivers(V, F, {.min_angle_deg = threshold, .keep_above_deg = std::max(40.0, threshold)});
+      return relax_slivers(
+          V, F, {.min_angle_deg = threshold, .keep_above_deg = std::max(40.0, threshold)});
     });
   } else {
     result.polish.min_angle_before = result.polish.min_angle_after = triangle_min_angles(V, F).minCoeff();

@@ -138,7 +138,9 @@ struct SilhouetteTarget {
 // (cd, cdrev), lap, triag, open (only with openings), repel, 2d (only with a positive weight; its
 // bank of max(48, views) guide renders is drawn here from a stream seeded by config.seed), sil
 // (only with a target), jac. Weights from config.weights, cd and cdrev scaled by
-// chamfer_schedule, those in config.final_weights by final_weight_schedule, embed (a term the caller adds) active only every config.embed_every iterations. loops: the template's openings (closed boundary loops, ordered vertices).
+// chamfer_schedule, those in config.final_weights by final_weight_schedule, embed (a term the
+// caller adds) active only every config.embed_every iterations. loops: the template's openings
+// (closed boundary loops, ordered vertices).
 DeformObjective make_deform_objective(const JacobianDeformer& deformer,
                                       const Eigen::Ref<const MatX3d>& G,
                                       const Eigen::Ref<const MatX3i>& GF, const DeformConfig& config,

@@ -55,8 +55,8 @@ DeformConfig GenerateOptions::default_generate_config() {
   // weights falling, the result is the average of the final phase's iterates and the polish mends
   // triangles up to the template's own 1st-percentile angle (docs/DEFORM.md, "The final phase";
   // docs/PERFORMANCE.md, sixth round): higher silhouette IoU, lower Chamfer, better angles.
-  // Over 100 iterations the silhouette weight doubles and the opening weight grows tenfold (with the
-  // silhouette pull up, the long-sleeve picture pinched its neck to 0.90 of its shape ratio).
+  // Over 100 iterations the silhouette weight doubles and the opening weight grows tenfold (with
+  // the silhouette pull up, the long-sleeve picture pinched its neck to 0.90 of its shape ratio).
   c.cd_decay_final = 1.0;
   c.cd_decay_length = 100;
   c.final_weights = {{"sil", 2.0}, {"open", 10.0}};
