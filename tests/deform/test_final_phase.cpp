@@ -193,9 +193,7 @@ TEST(FinalPhase, ResultIsTheAverageOfTheFinalPhasesIterates) {
 TEST(FinalPhase, PolishThresholdFollowsTheTemplatesOwnTriangles) {
   gg::set_verbosity(gg::Verbosity::kQuiet);
   const gg::TriMesh templ = gg::make_tshirt_mesh({.edge_length = 0.04});
-  Eigen::VectorXd a = gg::triangle_min_angles(templ.V, templ.F);
-  std::sort(a.data(), a.data() + a.size());
-  const double p01 = a[std::ptrdiff_t(std::floor(0.01 * double(a.size() - 1)))];
+  const double p01 = gg::summarize(gg::triangle_min_angles(templ.V, templ.F)).p01;
   ASSERT_GT(p01, 21.0);
   ASSERT_LT(p01, 59.0);
   gg::DeformConfig c = quick_config();

@@ -108,10 +108,8 @@ bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 // smallest angle where that is larger, up to polish_max_angle.
 double polish_threshold(const DeformConfig& cfg, const MatX3d& V0, const MatX3i& F) {
   if (!(cfg.polish_max_angle > cfg.polish_min_angle) || F.rows() == 0) return cfg.polish_min_angle;
-  Eigen::VectorXd a = triangle_min_angles(V0, F);
-  const auto k = std::ptrdiff_t(std::floor(0.01 * double(a.size() - 1)));
-  std::nth_element(a.data(), a.data() + k, a.data() + a.size());
-  return std::clamp(a[k], cfg.polish_min_angle, cfg.polish_max_angle);
+  return std::clamp(summarize(triangle_min_angles(V0, F)).p01, cfg.polish_min_angle,
+                    cfg.polish_max_angle);
 }
 
 // How far iteration i is through the fixed-length run's weight change: 0 until cd_decay_start,
@@ -373,26 +371,25 @@ DeformResult run_deformation(const TriMesh& templ, const TriMesh& guide, const D
       return std::clamp(double(it - *decay_start) / double(length), 0.0, 1.0);
     };
     std::map<std::string, double> finals = cfg.final_weights;
-    finals["cd"] = finals["cdrev"] = cfg.cd_decay_final;
-    for (const auto& [name, f] : finals) {
-      const double factor = f;
-      objective.weights().set_schedule(
-          name, [progress, factor](int it) { return 1.0 + (factor - 1.0) * progress(it); });
-    }
     if (from_coarse) {
-      // From a coarse shape: full Chamfer weight (starting at cd_decay_final drifted from the
-      // guide) and the copy's final factors for the others, so the template keeps the copy's fit
-      // to the mask; the Laplacian weight is also scaled by the ratio of face counts (about the
-      // squared ratio of mean edge lengths), so a smooth displacement costs what it cost on the
-      // copy: at the copy's weight the term pulled at the kinks the carry leaves along the copy's
-      // edges, against the fit.
-      finals.erase("cd");
-      finals.erase("cdrev");
-      finals.emplace("lap", 1.0);
-      finals["lap"] *= double(result.coarse_mesh.faces) / double(nF);
+      // From a coarse shape the weights are constant: full Chamfer weight (starting at
+      // cd_decay_final drifted from the guide) and the copy's final factors for the others, so the
+      // template keeps the copy's fit to the mask; the Laplacian weight is also scaled by the ratio
+      // of face counts (about the squared ratio of mean edge lengths), so a smooth displacement
+      // costs what it cost on the copy: at the copy's weight the term pulled at the kinks the carry
+      // leaves along the copy's edges, against the fit.
+      finals["cd"] = finals["cdrev"] = 1.0;
+      finals.try_emplace("lap", 1.0).first->second *= double(result.coarse_mesh.faces) / double(nF);
       for (const auto& [name, f] : finals) {
         const double factor = f;
         objective.weights().set_schedule(name, [factor](int) { return factor; });
+      }
+    } else {
+      finals["cd"] = finals["cdrev"] = cfg.cd_decay_final;
+      for (const auto& [name, f] : finals) {
+        const double factor = f;
+        objective.weights().set_schedule(
+            name, [progress, factor](int it) { return 1.0 + (factor - 1.0) * progress(it); });
       }
     }
   }
